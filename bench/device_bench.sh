@@ -28,14 +28,15 @@ run() {  # name, then restir bench arguments
   "$BIN" bench --frames "$FRAMES" --warmup 20 --json "$OUT/runs/$name.json" "$@" >> "$LOG" 2>&1
   echo "$name rc=$?" >> "$LOG"
 }
-# Configurations: RUNS selects a suite (gbuffer | direct | denoise | indirect | all).
+# Configurations: RUNS selects suites, space-separated (gbuffer direct denoise indirect, or all).
 RUNS=${RUNS:-all}
-if [ "$RUNS" = gbuffer ] || [ "$RUNS" = all ]; then
+want() { [ "$RUNS" = all ] || [[ " $RUNS " == *" $1 "* ]]; }
+if want gbuffer; then
   run gbuffer_default --scene builtin:default $SIZE --direct preview --indirect off
   run gbuffer_ml_1m --scene builtin:many-lights --lights 1000000 $SIZE --direct preview --indirect off
   run gbuffer_ml_3p4m --scene builtin:many-lights --lights 3400000 $SIZE --direct preview --indirect off
 fi
-if [ "$RUNS" = direct ] || [ "$RUNS" = all ]; then
+if want direct; then
   run restir_default --scene builtin:default $SIZE --indirect off
   run restir_default_unbiased --scene builtin:default $SIZE --bias unbiased --indirect off
   run restir_default_notiles --scene builtin:default $SIZE --indirect off --light-tiles off
@@ -44,12 +45,12 @@ if [ "$RUNS" = direct ] || [ "$RUNS" = all ]; then
     run restir_ml_$n --scene builtin:many-lights --lights $n $SIZE --indirect off
   done
 fi
-if [ "$RUNS" = denoise ] || [ "$RUNS" = all ]; then
+if want denoise; then
   run denoise_none_default --scene builtin:default $SIZE --denoise none
   run denoise_bilateral_default --scene builtin:default $SIZE --denoise bilateral
   run denoise_svgf_default --scene builtin:default $SIZE --denoise svgf
 fi
-if [ "$RUNS" = indirect ] || [ "$RUNS" = all ]; then
+if want indirect; then
   # --bounces counts reflections with direct lighting included: 1 = no indirect pass (baseline).
   for b in 1 3 6; do
     run indirect_default_b$b --scene builtin:default $SIZE --bounces $b

@@ -10,6 +10,7 @@
 #include "shared/bsdf_sampling.h"
 #include "shared/lights.h"
 #include "shared/rng.h"
+#include "shared/shadow_ray.h"
 #include "glsl/scene_access.glsl"
 #include "passes/indirect/indirect_io.h"
 #include "passes/restir/restir_io.h"
@@ -71,17 +72,14 @@ PathVertex vertexFromHit(SurfaceHit h, vec3 rayDirection) {
   return v;
 }
 
-// Ray origin pushed off the surface along the geometric normal, relative to the coordinates' size.
-float offsetScale(vec3 p) { return 1e-4 * max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z)))); }
-
-// 1 if nothing blocks the segment towards the light at distance `dist` along wi (the far end
-// stops short of the light's own surface); alpha-masked geometry is tested by the any-hit shader.
+// 1 if nothing blocks the segment towards the light point at distance `dist` along wi
+// (shared/shadow_ray.h: both ends kept off their surfaces); alpha-masked geometry is tested by
+// the any-hit shader.
 bool traceShadow(PathVertex v, vec3 wi, float dist) {
-  float eps = offsetScale(v.position);
+  ShadowRay ray = shadowRayTo(v.position, v.geoNormal, wi, dist);
   shadowVisible = 0u;
   traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0,
-              kPathMissShadow, v.position + v.geoNormal * eps, 0.0, wi, max(dist * (1.0 - 1e-4) - eps, 0.0),
-              kPathPayloadShadow);
+              kPathMissShadow, ray.origin, 0.0, ray.direction, ray.tMax, kPathPayloadShadow);
   return shadowVisible != 0u;
 }
 
@@ -89,7 +87,7 @@ bool traceShadow(PathVertex v, vec3 wi, float dist) {
 // the same geometry). False on a miss (black background).
 bool traceBounce(PathVertex v, vec3 wi) {
   payload.hitT = -1.0;
-  traceRayEXT(uTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, kPathMissBounce, v.position + v.geoNormal * offsetScale(v.position),
+  traceRayEXT(uTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, kPathMissBounce, offsetRayOrigin(v.position, v.geoNormal),
               0.0, wi, 1e30, kPayloadPrimary);
   return payload.hitT >= 0.0;
 }

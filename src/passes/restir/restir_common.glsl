@@ -6,6 +6,7 @@
 
 #include "shared/shared_defs.h"
 #include "shared/alias_table.h"
+#include "shared/shadow_ray.h"
 #include "shared/brdf.h"
 #include "shared/reservoir.h"
 #include "shared/rng.h"
@@ -160,16 +161,14 @@ void storeReservoir(uint slice, ivec2 p, Reservoir r) {
 #ifndef RESTIR_COMPUTE
 layout(location = kPayloadShadow) rayPayloadEXT uint shadowVisible;
 
-// 1 if nothing blocks the segment from surface s towards the light at distance `dist` along wi.
-// The origin is pushed off the surface along the geometric normal; the far end stops short of
-// the light's own surface. Alpha-masked geometry is tested by the any-hit shader.
+// 1 if nothing blocks the segment from the surface at `position` to the light point
+// position + wi * dist (shared/shadow_ray.h: both ends kept off their surfaces). Alpha-masked
+// geometry is tested by the any-hit shader.
 bool traceVisibility(vec3 position, vec3 geoNormal, vec3 wi, float dist) {
-  float scale = max(1.0, max(abs(position.x), max(abs(position.y), abs(position.z))));
-  float eps = 1e-4 * scale;
-  vec3 origin = position + geoNormal * eps;
+  ShadowRay ray = shadowRayTo(position, geoNormal, wi, dist);
   shadowVisible = 0u;
   traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0, 0,
-              origin, 0.0, wi, max(dist * (1.0 - 1e-4) - eps, 0.0), kPayloadShadow);
+              ray.origin, 0.0, ray.direction, ray.tMax, kPayloadShadow);
   return shadowVisible != 0u;
 }
 #endif
