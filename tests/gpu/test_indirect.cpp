@@ -375,7 +375,7 @@ double imageMeanSe(const Converged& c) {
 
 class RealtimeConvergence : public GpuTest, public ::testing::WithParamInterface<const char*> {};
 
-// Unbiased ReSTIR direct (spatial reuse, 1/Z, visibility reuse) + indirect (3 reflections),
+// Unbiased ReSTIR direct (spatiotemporal reuse, visibility reuse) + indirect (3 reflections),
 // jittered primary rays, B batches of L frames each from a fresh Renderer (frames within a batch
 // are correlated through the temporal history; batches are independent), against the reference
 // mode (same bounces and BRDF) in B independent seeds. Both are unbiased estimates of the same
@@ -390,12 +390,15 @@ TEST_P(RealtimeConvergence, RestirPlusIndirectConvergesToReference) {
                                                           : dir / "AnalyticLightTests/ManyLightsRoom/ManyLightsRoom.gltf";
   const scene::Scene s = scene::loadScene(path.string());
   const scene::Camera cam = s.cameras.at(0);
-  const uint32_t W = 32, H = name == "CornellBox" ? 24 : 18, B = 8, L = 24, bounces = 3;
-  // CornellBox with the diffuse lobe only: its mirror sphere and polished metal reflect the area
-  // light in paths of one reflection, which light sampling alone (the direct pass has no BRDF
-  // sampling) finds with vanishing probability at roughness ~0: unbiased in the limit, but
-  // ~10 % of the energy is missing at any reachable sample count (docs/quality.md).
-  const bool lambert = name == "CornellBox";
+  // CornellBox's small emitter is noisier: 64 frames and 128 spp per batch keep the standard
+  // error of the mean under the 0.6 % below (24 and 48 gave 0.77 %).
+  const bool cornell = name == "CornellBox";
+  const uint32_t W = 32, H = cornell ? 24 : 18, B = 8, L = cornell ? 64 : 24, bounces = 3;
+  const uint32_t referenceSpp = cornell ? 128 : 48;
+  // CornellBox with the diffuse lobe only: with its mirror sphere and polished metals, paths of
+  // 2-3 reflections carry caustics (light -> mirror -> wall) that both estimators find as rare
+  // fireflies, and the standard error of 32x24 pixels stays ~11 % at these sample counts.
+  const bool lambert = cornell;
 
   std::vector<ImageF> realtime, reference;
   for (uint32_t b = 0; b < B; ++b) {
@@ -405,9 +408,9 @@ TEST_P(RealtimeConvergence, RestirPlusIndirectConvergesToReference) {
     rs.jitter = true;
     rs.accumulate = true;
     rs.direct.mode = passes::DirectMode::Restir;
-    // Spatial reuse only: unbiased temporal reuse with jittered primary rays currently diverges
-    // (image mean x40 on ManyLightsRoom after 16 frames; reported, a direct-lighting issue).
-    rs.direct.reuse = passes::ReuseMode::Spatial;
+    // Spatiotemporal reuse: the batches are independent, the frames within one are not (the
+    // variance comes from the spread of the batches).
+    rs.direct.reuse = passes::ReuseMode::Spatiotemporal;
     rs.direct.bias = passes::BiasMode::Unbiased;
     rs.indirect.bounces = bounces;
     rs.direct.lambertOnly = lambert;
@@ -419,7 +422,7 @@ TEST_P(RealtimeConvergence, RestirPlusIndirectConvergesToReference) {
       r.render(in);
     }
     realtime.push_back(r.readback(Aov::Color));
-    reference.push_back(renderReferenceMode(s, cam, W, H, 48, bounces, lambert, 500 + b));
+    reference.push_back(renderReferenceMode(s, cam, W, H, referenceSpp, bounces, lambert, 500 + b));
   }
   const Converged a = fromBatches(realtime), ref = fromBatches(reference);
   const ImageError err = compareImages(a.mean, ref.mean);
@@ -436,11 +439,9 @@ TEST_P(RealtimeConvergence, RestirPlusIndirectConvergesToReference) {
   EXPECT_LT(err.relMse, 3.0 * expected);
 }
 
-// CornellBox is not asserted here: on its 1-reflection paths, BRDF-sampled rays find ~25 % more
-// emission than shadow rays reach (NEE-only reference 0.131, BRDF-only 0.165, MIS 0.159 at
-// 32x24, Lambert), so the light-sampling-only direct pass is ~20 % darker there than the MIS
-// reference. See docs/quality.md ("Known differences").
-INSTANTIATE_TEST_SUITE_P(Scenes, RealtimeConvergence, ::testing::Values("ManyLightsRoom"),
+// CornellBox was left out until 2026-12-13: its shadow rays towards the emissive slab from the
+// ceiling ended inside the slab (shared/shadow_ray.h), so the direct pass was ~20 % dark there.
+INSTANTIATE_TEST_SUITE_P(Scenes, RealtimeConvergence, ::testing::Values("ManyLightsRoom", "CornellBox"),
                          [](const auto& p) { return std::string(p.param); });
 
 }  // namespace
