@@ -4,10 +4,10 @@
 # (frame counts scaled by the modes' measured wall-clock time per frame on this machine, so on
 # lavapipe the equal-time column uses CPU timings as relative ratios only), relMSE against the
 # reference (`restir compare`), heat maps and PNGs under docs/images/quality/.
-#   usage: tools/make_quality_report.sh [BINARY] [OUT]   (defaults build-gi/restir-headless, out/quality)
+#   usage: tools/make_quality_report.sh [BINARY] [OUT]   (defaults build/restir-headless, out/quality)
 #   env:   SIZE="--width 64 --height 36"  FRAMES=16  SPP=1024  SHARED=../shared
 set -euo pipefail
-BIN=${1:-build-gi/restir-headless}
+BIN=${1:-build/restir-headless}
 OUT=${2:-out/quality}
 SHARED=${SHARED:-../shared}
 SIZE=${SIZE:---width 64 --height 36}
@@ -28,7 +28,8 @@ MODES=(
   "uniform|--direct uniform --bounces 1"
   "power|--direct power --bounces 1"
   "ris|--direct ris --bounces 1"
-  "restir|--direct restir --bias unbiased --reuse spatial --bounces 1"
+  "restir-spatial|--direct restir --bias unbiased --reuse spatial --bounces 1"
+  "restir-spatiotemporal|--direct restir --bias unbiased --reuse spatiotemporal --bounces 1"
   "restir+indirect|--direct restir --bias unbiased --reuse spatial --bounces 3"
 )
 

@@ -87,9 +87,11 @@ void addLightingOptions(CLI::App* cmd, RenderOptions& o) {
       ->capture_default_str()->check(CLI::Range(1u, 8u));
   cmd->add_flag("--spatial-feedback", d.spatialFeedback, "Feed the spatial output into next frame's temporal history");
   cmd->add_option("--light-tiles", d.lightTiles,
-                  "on|off: presample candidates into light tiles each frame (coherent light reads; restir_io.h)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, bool>{{"on", true}, {"off", false}}))
-      ->default_str("on");
+                  "auto|on|off: presample candidates into light tiles each frame (coherent light reads; restir_io.h); "
+                  "auto: only when the lights outnumber the tile entries")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, passes::LightTiles>{
+          {"auto", passes::LightTiles::Auto}, {"on", passes::LightTiles::On}, {"off", passes::LightTiles::Off}}))
+      ->default_str("auto");
   cmd->add_option("--light-tile-count", d.lightTileCount, "Light tiles per frame")
       ->capture_default_str()->check(CLI::Range(1u, 1024u));
   cmd->add_option("--light-tile-size", d.lightTileSize, "Lights per tile (count x size <= 131072)")

@@ -38,6 +38,7 @@ struct ModeCase {
   ReuseMode reuse;
   BiasMode bias;
   bool visibilityReuse;
+  passes::LightTiles lightTiles = passes::LightTiles::Auto;
 };
 
 const ModeCase kUniform{"Uniform", DirectMode::Uniform, ReuseMode::None, BiasMode::Biased, true};
@@ -52,6 +53,10 @@ const ModeCase kRestirUnbiasedNoVis{"RestirSpatiotemporalUnbiasedNoVisibilityReu
 const ModeCase kRestirTemporalUnbiased{"RestirTemporalUnbiased", DirectMode::Restir, ReuseMode::Temporal,
                                        BiasMode::Unbiased, true};
 
+const ModeCase kRisNoTiles{"RisNoTiles", DirectMode::Ris, ReuseMode::None, BiasMode::Biased, true,
+                           passes::LightTiles::Off};
+const ModeCase kRisTiles{"RisTiles", DirectMode::Ris, ReuseMode::None, BiasMode::Biased, true, passes::LightTiles::On};
+
 void PrintTo(const ModeCase& m, std::ostream* os) { *os << m.name; }
 
 render::RendererSettings settingsFor(uint32_t w, uint32_t h, const ModeCase& m, bool lambert) {
@@ -64,6 +69,7 @@ render::RendererSettings settingsFor(uint32_t w, uint32_t h, const ModeCase& m, 
   s.direct.reuse = m.reuse;
   s.direct.bias = m.bias;
   s.direct.visibilityReuse = m.visibilityReuse;
+  s.direct.lightTiles = m.lightTiles;
   s.direct.lambertOnly = lambert;
   return s;
 }
@@ -569,6 +575,29 @@ TEST_F(DirectConvergence, UnbiasedRestirMatchesLightSamplingOnManyLightsRoom) {
   RecordProperty("mean_ratio_biased_over_unbiased", fmt::format("{:.4f}", ratio));
   EXPECT_LT(ratio, 1.0);
   EXPECT_GT(ratio, 0.5);
+}
+
+class DirectLightTiles : public GpuTest {};
+
+// Light presampling (restir_io.h) draws the candidates from per-frame tiles of independent
+// source draws instead of from the source distribution itself; the marginal of each candidate
+// is unchanged, so RIS with tiles must converge to RIS without them. ManyLightsRoom (584
+// lights, so the default "auto" would not presample: forced on), 256 independent frames each:
+// image means within 4 combined standard errors and relMSE within 3x its expectation from the
+// per-pixel variances (as in DirectConvergence).
+TEST_F(DirectLightTiles, PresampledRisMatchesRis) {
+  RESTIR_REQUIRE_SHARED_SCENES(dir);
+  const scene::Scene s = loadRoom(dir);
+  const Converged plain = convergeIndependent(s, kRisNoTiles, 256, 600000);
+  const Converged tiles = convergeIndependent(s, kRisTiles, 256, 700000);
+  const ImageError err = compareImages(tiles.mean, plain.mean);
+  const double expected = expectedRelMse(tiles, plain);
+  const double se = std::hypot(tiles.imageMeanSe(), plain.imageMeanSe());
+  std::cout << fmt::format("ManyLightsRoom: ris with tiles {:.5f}, without {:.5f} (se {:.5f}); relMSE {:.4g}, "
+                           "expected {:.4g}\n",
+                           err.meanA, err.meanB, se, err.relMse, expected);
+  EXPECT_LT(std::abs(err.meanA - err.meanB), 4.0 * se);
+  EXPECT_LT(err.relMse, 3.0 * expected);
 }
 
 class DirectOrdering : public GpuTest {};

@@ -170,7 +170,7 @@ void DirectLightingPass::record(VkCommandBuffer cmd, render::GpuTimer& timer, ui
   const bool traceReuse = c.biasMode == shared::kBiasUnbiased && c.visibilityReuse != 0u;
 
   // Presampling pays off only when several candidates are drawn per pixel.
-  if (settings.lightTiles && c.candidates > 1 && c.lightCount > 0) {
+  if (settings.useLightTiles(c.lightCount) && c.candidates > 1 && c.lightCount > 0) {
     const uint32_t entries = std::max(1u, settings.lightTileCount) * std::max(1u, settings.lightTileSize);
     if (entries > m_tileCapacity) {
       throw Error(fmt::format("--light-tiles: {} x {} entries exceed the {} allocated", settings.lightTileCount,

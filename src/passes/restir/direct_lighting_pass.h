@@ -22,6 +22,7 @@ enum class DirectMode {
 enum class ReuseMode { None, Temporal, Spatial, Spatiotemporal };
 enum class LightSource { Uniform, Power };
 enum class BiasMode { Biased, Unbiased };
+enum class LightTiles { Off, On, Auto };
 
 struct DirectLightingSettings {
   DirectMode mode = DirectMode::Restir;
@@ -38,9 +39,17 @@ struct DirectLightingSettings {
   uint32_t spatialIterations = 1;
   bool spatialFeedback = false;             // feed the spatial output into next frame's history
   bool lambertOnly = false;                 // diffuse lobe only, in target and shading
-  bool lightTiles = true;                   // presample candidates into light tiles (restir_io.h)
+  LightTiles lightTiles = LightTiles::Auto;  // presample candidates into light tiles (restir_io.h)
   uint32_t lightTileCount = 128;            // tiles per frame
   uint32_t lightTileSize = 1024;            // lights per tile
+
+  // Auto presamples only when the lights outnumber the tile entries: below that the whole light
+  // buffer is as cache-friendly as the tiles, and on the H100 tiles made `initial` slower at
+  // 1k-100k lights and faster at 1M-3.4M (docs/performance.md).
+  bool useLightTiles(uint32_t lightCount) const {
+    if (lightTiles == LightTiles::Auto) return lightCount > lightTileCount * lightTileSize;
+    return lightTiles == LightTiles::On;
+  }
 
   bool temporal() const {
     return mode == DirectMode::Restir && (reuse == ReuseMode::Temporal || reuse == ReuseMode::Spatiotemporal);
