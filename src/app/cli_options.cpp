@@ -98,7 +98,12 @@ void addLightingOptions(CLI::App* cmd, RenderOptions& o) {
       ->capture_default_str()->check(CLI::Range(1u, 131072u));
   cmd->add_flag("--lambert", d.lambertOnly, "Diffuse lobe only (analytic comparisons with Lambertian references)");
   cmd->add_flag("--accumulate", o.accumulate,
-                "Average the frames of a still camera (running mean; restarts every frame while instances move)");
+                "Accumulate frames: a running mean while camera and scene are still, reprojected exponential "
+                "accumulation (--history-weight) while they move");
+  cmd->add_option("--history-weight", o.historyWeight,
+                  "--accumulate while moving: weight of the reprojected history (0 = restart every frame; "
+                  "a frame's weight settles at 1 - w)")
+      ->capture_default_str()->check(CLI::Range(0.0f, 0.99f));
 }
 
 void addDenoiseOptions(CLI::App* cmd, RenderOptions& o) {

@@ -31,6 +31,7 @@ struct RenderOptions {
   bool quiet = false;
   passes::DirectLightingSettings direct;
   bool accumulate = false;
+  float historyWeight = 0.8f;  // --history-weight: reprojected accumulation while moving
   render::RenderMode renderMode = render::RenderMode::Realtime;  // --mode
   passes::IndirectSettings indirect;  // --bounces, --indirect-candidates, --rr-start, --clamp, --indirect
   uint32_t spp = 64;                  // --spp: reference mode's samples per pixel

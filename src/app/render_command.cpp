@@ -73,6 +73,7 @@ nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const
       {"scene_load_s", setup.loadSeconds},
       {"direct", directSettingsJson(options.direct)},
       {"accumulate", options.accumulate},
+      {"history_weight", options.historyWeight},
       {"mode", enumName(kRenderModes, options.renderMode)},
       {"indirect",
        {{"enabled", options.indirect.enabled},

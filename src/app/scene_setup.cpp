@@ -53,6 +53,7 @@ render::RendererSettings rendererSettings(const RenderOptions& options) {
   settings.jitter = options.jitter;
   settings.direct = options.direct;
   settings.accumulate = options.accumulate;
+  settings.historyWeight = options.historyWeight;
   settings.mode = options.renderMode;
   settings.indirect = options.indirect;
   settings.seed = options.seed;

@@ -96,6 +96,8 @@ Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const Rend
       m_composite(ctx, m_gbuffer),
       m_direct(ctx, m_scene, m_gbuffer, m_composite.lightingImage()),
       m_indirect(ctx, m_scene, m_gbuffer, m_direct, m_composite.lightingImage()) {
+  const auto bounds = scene.bounds();
+  m_sceneDiagonal = bounds.valid() ? glm::length(bounds.extent()) : 1.0f;
   VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   poolInfo.queueFamilyIndex = ctx.queueFamily();
@@ -116,8 +118,6 @@ void Renderer::prepareDenoiser() {
   }
   if (mode == passes::DenoiseMode::Svgf && !m_svgf) {
     m_svgf = std::make_unique<passes::SvgfPass>(m_ctx, m_gbuffer, m_composite.lightingImage());
-    const auto bounds = m_scene.scene().bounds();
-    m_sceneDiagonal = bounds.valid() ? glm::length(bounds.extent()) : 1.0f;
   }
   if (m_svgf && mode != passes::DenoiseMode::Svgf) m_svgf->resetHistory();  // its history went stale
 }
@@ -164,6 +164,7 @@ void Renderer::applySettings(const RendererSettings& settings) {
   }
   m_settings = settings;
   m_accumulated = 0;
+  m_accumulationHistory = false;  // accumulated under the old settings
 }
 
 void Renderer::render(const FrameInput& input) {
@@ -181,10 +182,27 @@ void Renderer::render(const FrameInput& input) {
 
   recordSceneAndGBuffer(input, frame);
 
-  // Accumulate while nothing moves: same camera, no animated instances.
-  const bool still = m_rendered && std::memcmp(&frame.camera, &m_lastCamera, sizeof(m_lastCamera)) == 0 &&
+  // Accumulate while nothing moves (same camera, no animated instances): a running mean;
+  // while something moves: reprojected exponential accumulation. Camera cuts and
+  // resetHistory() drop every history.
+  // (The first frame is still when it says its camera did not move.)
+  const bool still = (!m_rendered || std::memcmp(&frame.camera, &m_lastCamera, sizeof(m_lastCamera)) == 0) &&
                      std::memcmp(&frame.prevCamera, &frame.camera, sizeof(m_lastCamera)) == 0 && !m_scene.hasMotion();
+  const bool cut = m_resetHistory || (m_rendered && cameraCut(m_lastCamera, frame.camera));
+  m_resetHistory = false;
   if (!m_settings.accumulate || !still) m_accumulated = 0;
+  shared::CompositeConstants accumulation{};
+  if (m_settings.accumulate && still) {
+    accumulation.accumulateMode = shared::kAccumulateMean;
+    accumulation.accumulatedFrames = m_accumulated;
+  } else if (m_settings.accumulate && m_settings.historyWeight > 0.0f) {
+    const float w = std::clamp(m_settings.historyWeight, 0.0f, 0.99f);
+    accumulation.accumulateMode = shared::kAccumulateReprojected;
+    accumulation.historyValid = m_accumulationHistory && m_gbuffer.hasPrevious() && !cut ? 1u : 0u;
+    accumulation.maxHistory = 1.0f / (1.0f - w);
+    accumulation.depthTolerance = m_settings.denoise.svgf.depthTolerance;
+    accumulation.normalCosTolerance = std::cos(m_settings.denoise.svgf.normalToleranceDegrees * 3.14159265358979f / 180.0f);
+  }
   if (m_settings.direct.mode != passes::DirectMode::Preview) {
     m_direct.record(m_cmd, m_timer, input.frameIndex, m_settings.direct);
     if (m_settings.indirect.active()) m_timer.begin(m_cmd, "indirect");
@@ -199,24 +217,24 @@ void Renderer::render(const FrameInput& input) {
       m_timer.end(m_cmd);
       lighting = &m_bilateral->output();
     } else if (denoise == passes::DenoiseMode::Svgf) {
-      if (m_resetHistory || (m_rendered && cameraCut(m_lastCamera, frame.camera))) m_svgf->resetHistory();
-      m_resetHistory = false;
+      if (cut) m_svgf->resetHistory();
       m_timer.begin(m_cmd, "svgf");
       m_svgf->record(m_cmd, m_settings.denoise.svgf);
       m_timer.end(m_cmd);
       lighting = &m_svgf->output();
     }
     m_timer.begin(m_cmd, "composite");
-    m_composite.record(m_cmd, *lighting,
-                       m_settings.accumulate ? shared::kAccumulateMean : shared::kAccumulateOff, m_accumulated);
+    m_composite.record(m_cmd, *lighting, accumulation);
     m_timer.end(m_cmd);
   }
+  m_accumulationHistory = accumulation.accumulateMode != shared::kAccumulateOff &&
+                          m_settings.direct.mode != passes::DirectMode::Preview;
   m_lastCamera = frame.camera;
   m_rendered = true;
   vk::check(vkEndCommandBuffer(m_cmd), "vkEndCommandBuffer");
 
   submitAndCollect();
-  if (m_settings.accumulate) ++m_accumulated;
+  if (accumulation.accumulateMode == shared::kAccumulateMean) ++m_accumulated;
 }
 
 uint32_t Renderer::referenceBatchSize() const {

@@ -46,7 +46,10 @@ struct RendererSettings {
   uint32_t height = 256;
   bool jitter = false;  // sub-pixel jitter of primary rays (a per-frame R2 sequence); off = pixel centres
   passes::DirectLightingSettings direct;
-  bool accumulate = false;  // running mean of frames while camera and scene stay still
+  bool accumulate = false;  // running mean of frames while camera and scene stay still, and
+                            // reprojected exponential accumulation while they move
+  float historyWeight = 0.8f;  // accumulation while moving: weight of the reprojected history
+                               // (0 = none; the frame weight settles at 1 - historyWeight)
   RenderMode mode = RenderMode::Realtime;
   passes::IndirectSettings indirect;  // paths of 2 .. indirect.bounces reflections (also the reference's bounces)
   uint32_t seed = 0;                  // hashed into the path tracers' random streams
@@ -95,6 +98,8 @@ class Renderer {
   const GpuScene& gpuScene() const { return m_scene; }
   const passes::DirectLightingPass& directLighting() const { return m_direct; }
   const passes::SvgfPass* svgfPass() const { return m_svgf.get(); }  // null until SVGF first runs
+  // The accumulation image of the last accumulating frame (rgb mean, a frames of history).
+  const vk::Image& accumulationImage() const { return m_composite.accumulationImage(); }
   uint32_t accumulatedFrames() const { return m_accumulated; }
   // Drops the denoiser's temporal history before the next frame (a camera cut the front end
   // knows of; jumps beyond DenoiseSettings::cutDistance / cutAngleDegrees are detected anyway).
@@ -126,7 +131,8 @@ class Renderer {
   std::unique_ptr<passes::SvgfPass> m_svgf;            // with DenoiseMode::Svgf
   bool m_resetHistory = false;
   float m_sceneDiagonal = 1.0f;  // of the scene's bounds: DenoiseSettings::cutDistance's unit
-  uint32_t m_accumulated = 0;        // frames in the accumulation image
+  uint32_t m_accumulated = 0;        // frames in the running mean of a still view
+  bool m_accumulationHistory = false; // last frame wrote the accumulation image (either mode)
   shared::CameraData m_lastCamera{};  // to detect camera changes
   bool m_rendered = false;
   VkCommandPool m_pool = VK_NULL_HANDLE;

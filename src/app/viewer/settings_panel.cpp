@@ -103,7 +103,8 @@ void drawLightingGroup(ViewerSettings& s, SettingsChange& change) {
   c |= sliderU32("spatial iterations", d.spatialIterations, 1, 8);
   c |= ImGui::Checkbox("spatial feedback", &d.spatialFeedback);
   c |= ImGui::Checkbox("Lambert only", &d.lambertOnly);
-  c |= ImGui::Checkbox("accumulate (still view)", &s.renderer.accumulate);
+  c |= ImGui::Checkbox("accumulate", &s.renderer.accumulate);
+  c |= ImGui::SliderFloat("history weight (moving)", &s.renderer.historyWeight, 0.0f, 0.99f, "%.2f");
   change.live |= c;
 }
 

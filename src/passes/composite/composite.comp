@@ -1,6 +1,12 @@
 #version 460
-// Composite: colour = primary-hit emission + lighting; with accumulation, the running mean of
-// the frames of a still view. Non-finite values are written as black.
+// Composite: colour = primary-hit emission + lighting, then accumulation:
+// - mean (still view): the running mean of the frames since the last change, per pixel;
+// - reprojected (moving camera or instances): an exponential moving average whose history is
+//   last frame's accumulation reprojected through the motion vectors (passes/gbuffer/
+//   reprojection.glsl drops taps of other surfaces); the weight of a new frame is 1/n for the
+//   n frames of history a pixel has, at least 1 / maxHistory, so it starts as a mean and
+//   settles at the history weight.
+// The accumulation holds (mean, frames); non-finite values are written as black.
 #include "shared/shared_defs.h"
 #include "passes/gbuffer/gbuffer_io.h"
 #include "passes/composite/composite_io.h"
@@ -8,10 +14,16 @@
 layout(local_size_x = kCompositeGroupSize, local_size_y = kCompositeGroupSize) in;
 
 layout(set = 0, binding = kGBufferBindingFrame, scalar) uniform FrameBlock { FrameConstants uFrame; };
+layout(set = 0, binding = kGBufferBindingPosition, rgba32f) uniform readonly image2D uPosition;
+layout(set = 0, binding = kGBufferBindingNormal, rgba32f) uniform readonly image2D uNormal;
+layout(set = 0, binding = kGBufferBindingMotion, rgba32f) uniform readonly image2D uMotion;
 layout(set = 0, binding = kGBufferBindingEmission, rgba32f) uniform readonly image2D uEmission;
 layout(set = 0, binding = kGBufferBindingColor, rgba32f) uniform writeonly image2D uColor;
 layout(set = 1, binding = kCompositeBindingLighting, rgba32f) uniform readonly image2D uLighting;
-layout(set = 1, binding = kCompositeBindingAccum, rgba32f) uniform image2D uAccum;
+layout(set = 1, binding = kCompositeBindingAccum, rgba32f) uniform writeonly image2D uAccum;
+layout(set = 1, binding = kCompositeBindingHistory, rgba32f) uniform readonly image2D uHistory;
+
+#include "passes/gbuffer/reprojection.glsl"
 
 layout(push_constant, scalar) uniform PushBlock { CompositeConstants pc; };
 
@@ -23,10 +35,25 @@ void main() {
   vec3 color = imageLoad(uEmission, pixel).xyz + imageLoad(uLighting, pixel).xyz;
   if (!finite3(color)) color = vec3(0.0);
   if (pc.accumulateMode == kAccumulateMean) {
-    vec3 sum = color;
-    if (pc.accumulatedFrames > 0u) sum += imageLoad(uAccum, pixel).xyz;
-    imageStore(uAccum, pixel, vec4(sum, 1.0));
-    color = sum / float(pc.accumulatedFrames + 1u);
+    float n = float(pc.accumulatedFrames) + 1.0;
+    if (pc.accumulatedFrames > 0u) color = mix(imageLoad(uHistory, pixel).xyz, color, 1.0 / n);
+    imageStore(uAccum, pixel, vec4(color, n));
+  } else if (pc.accumulateMode == kAccumulateReprojected) {
+    vec4 position = imageLoad(uPosition, pixel);
+    vec3 history = vec3(0.0);
+    float n = 0.0;
+    if (pc.historyValid != 0u && position.w > 0.0) {
+      ReprojectionTaps taps = reprojectionTaps(pixel, position.xyz, imageLoad(uNormal, pixel).xyz,
+                                               imageLoad(uMotion, pixel), pc.depthTolerance, pc.normalCosTolerance);
+      for (int k = 0; k < taps.count; ++k) {
+        vec4 h = imageLoad(uHistory, taps.pixel[k]);
+        history += taps.weight[k] * h.xyz;
+        n += taps.weight[k] * h.w;
+      }
+    }
+    n = min(n + 1.0, pc.maxHistory);
+    if (n > 1.0) color = mix(history, color, 1.0 / n);
+    imageStore(uAccum, pixel, vec4(color, n));
   }
   imageStore(uColor, pixel, vec4(color, 1.0));
 }

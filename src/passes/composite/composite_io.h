@@ -6,18 +6,25 @@
 
 RT_BEGIN_NAMESPACE
 
-// Set 1 is the current G-buffer (emission, colour, motion); set 2:
+// Set 0 is the current G-buffer (emission, colour, position, normal, motion), set 2 last frame's
+// (reprojection.glsl); set 1:
 RT_CONST uint kCompositeBindingLighting = 0u;  // rgba32f: reflected radiance of this frame (no emission)
-RT_CONST uint kCompositeBindingAccum = 1u;     // rgba32f: accumulation history
+RT_CONST uint kCompositeBindingAccum = 1u;     // rgba32f: this frame's accumulation (rgb mean, a frames)
+RT_CONST uint kCompositeBindingHistory = 2u;   // rgba32f: last frame's accumulation (ping-pong partner)
 
 RT_CONST uint kCompositeGroupSize = 8u;
 
 RT_CONST uint kAccumulateOff = 0u;
-RT_CONST uint kAccumulateMean = 1u;  // running mean of a still view: accum holds the sum
+RT_CONST uint kAccumulateMean = 1u;         // running mean of a still view, same pixel
+RT_CONST uint kAccumulateReprojected = 2u;  // exponential moving average through the motion vectors
 
 struct CompositeConstants {
-  uint accumulateMode;     // kAccumulate*
-  uint accumulatedFrames;  // frames already in the history (0 = reset)
+  uint accumulateMode;        // kAccumulate*
+  uint accumulatedFrames;     // mean: frames already in the history (0 = reset)
+  uint historyValid;          // reprojected: last frame's accumulation and G-buffer are usable
+  float maxHistory;           // reprojected: frames the history length is capped at, 1 / (1 - weight)
+  float depthTolerance;       // reprojected: relative depth difference that rejects a history tap
+  float normalCosTolerance;   // reprojected: cosine of the normal difference that rejects a tap
   uint pad0;
   uint pad1;
 };
