@@ -49,6 +49,8 @@ if want denoise; then
   run denoise_none_default --scene builtin:default $SIZE --denoise none
   run denoise_bilateral_default --scene builtin:default $SIZE --denoise bilateral
   run denoise_svgf_default --scene builtin:default $SIZE --denoise svgf
+  # builtin:default's sphere orbits: --accumulate runs the reprojected accumulation every frame.
+  run accumulate_default --scene builtin:default $SIZE --accumulate
 fi
 if want indirect; then
   # --bounces counts reflections with direct lighting included: 1 = no indirect pass (baseline).

@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include <glm/gtc/packing.hpp>
 
 #include "shared/denoise.h"
 
@@ -125,6 +130,30 @@ TEST(SharedDenoise, LuminanceAndDemodulation) {
   const vec3 lighting(0.3f, 0.2f, 0.9f);
   const vec3 back = (lighting / a) * a;
   EXPECT_NEAR(back.y, lighting.y, 1e-6f);
+}
+
+
+// Octahedral encoding of the SVGF guide normals: exact round trip in float, and after the
+// snorm16 x 2 quantisation the GPU applies (glm::packSnorm2x16 is GLSL's packSnorm2x16) an
+// angular error below 1e-4 rad, so SVGF's normal weight (power 128) of a pixel with itself
+// stays above 0.9999. Directions on the axes and in all octants, including z < 0 (the wrap).
+TEST(SharedDenoise, OctahedralNormalsRoundTrip) {
+  std::mt19937 g(11);
+  std::normal_distribution<float> n01(0.0f, 1.0f);
+  std::vector<vec3> dirs = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int i = 0; i < 20000; ++i) dirs.push_back(normalize(vec3(n01(g), n01(g), n01(g))));
+  float worstFloat = 0.0f, worstQuantised = 0.0f;
+  for (vec3 n : dirs) {
+    const vec2 e = octEncode(n);
+    ASSERT_LE(std::abs(e.x), 1.0f);
+    ASSERT_LE(std::abs(e.y), 1.0f);
+    worstFloat = std::max(worstFloat, length(octDecode(e) - n));
+    const vec3 q = octDecode(glm::unpackSnorm2x16(glm::packSnorm2x16(e)));
+    worstQuantised = std::max(worstQuantised, length(q - n));  // the chord: the angle to 1e-12
+    EXPECT_GT(normalWeight(q, n, 128.0f), 0.9999f);
+  }
+  EXPECT_LT(worstFloat, 1e-6f);
+  EXPECT_LT(worstQuantised, 1e-4f);
 }
 
 }  // namespace

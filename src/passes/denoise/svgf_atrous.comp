@@ -12,7 +12,7 @@ float prefilteredVariance(ivec2 pixel) {
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       ivec2 q = pixel + ivec2(dx, dy);
-      if (!inScreen(q) || imageLoad(uDepth, q).w == 0.0) continue;
+      if (!inScreen(q) || imageLoad(uGuide, q).w == 0u) continue;
       float w = gaussian3Weight(dx) * gaussian3Weight(dy);
       sum += w * imageLoad(uAtrousIn, q).w;
       weightSum += w;
@@ -25,13 +25,12 @@ void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (!inScreen(pixel)) return;
   vec4 centre = imageLoad(uAtrousIn, pixel);
-  vec4 depth = imageLoad(uDepth, pixel);
-  if (depth.w == 0.0) {
+  Guide guide = loadGuide(pixel);
+  if (!guide.valid) {
     imageStore(uAtrousOut, pixel, centre);
     if (pc.lastIteration != 0u) imageStore(uOutput, pixel, vec4(centre.xyz, 1.0));
     return;
   }
-  vec3 normal = imageLoad(uNormal, pixel).xyz;
   float l = luminance(centre.xyz);
   float stdDev = sqrt(max(prefilteredVariance(pixel), 0.0));
 
@@ -45,7 +44,7 @@ void main() {
       if (!inScreen(q)) continue;
       float h = b3SplineWeight(i) * b3SplineWeight(j);
       vec4 cq = (i == 0 && j == 0) ? centre : imageLoad(uAtrousIn, q);
-      float w = h * geometryWeight(depth, normal, q, offset, pc.normalPower) *
+      float w = h * geometryWeight(guide, q, offset, pc.normalPower) *
                 svgfLuminanceWeight(l, luminance(cq.xyz), stdDev, pc.sigmaLuminance);
       if (w <= 0.0) continue;
       colorSum += w * cq.xyz;

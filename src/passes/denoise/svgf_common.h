@@ -11,7 +11,7 @@ layout(set = 1, binding = kSvgfBindingPrevColor, rgba32f) uniform readonly image
 layout(set = 1, binding = kSvgfBindingPrevMoments, rgba32f) uniform readonly image2D uPrevMoments;
 layout(set = 1, binding = kSvgfBindingMoments, rgba32f) uniform image2D uMoments;
 layout(set = 1, binding = kSvgfBindingIntegrated, rgba32f) uniform image2D uIntegrated;
-layout(set = 1, binding = kSvgfBindingDepth, rgba32f) uniform image2D uDepth;
+layout(set = 1, binding = kSvgfBindingDepth, rgba32ui) uniform uimage2D uGuide;
 layout(set = 1, binding = kSvgfBindingVariance, rgba32f) uniform writeonly image2D uVariance;
 layout(set = 1, binding = kSvgfBindingAtrousIn, rgba32f) uniform readonly image2D uAtrousIn;
 layout(set = 1, binding = kSvgfBindingAtrousOut, rgba32f) uniform writeonly image2D uAtrousOut;
@@ -19,18 +19,43 @@ layout(set = 1, binding = kSvgfBindingOutput, rgba32f) uniform writeonly image2D
 
 layout(push_constant, scalar) uniform PushBlock { SvgfConstants pc; };
 
+// The per-pixel edge-stopping guide the reprojection stage writes for the later stages, one
+// rgba32ui texel (16 bytes a tap, half of separate depth and normal images): x linear depth
+// (float bits), y the absolute depth gradient (|dz/dx|, |dz/dy|) as half2, z the shading normal
+// octahedral-encoded as snorm16 x 2, w 1 where there is a surface.
+struct Guide {
+  float depth;
+  vec2 slope;
+  vec3 normal;
+  bool valid;
+};
+
+uvec4 packGuide(float depth, vec2 slope, vec3 normal) {
+  return uvec4(floatBitsToUint(depth), packHalf2x16(slope), packSnorm2x16(octEncode(normal)), 1u);
+}
+
+Guide loadGuide(ivec2 q) {
+  uvec4 g = imageLoad(uGuide, q);
+  Guide r;
+  r.depth = uintBitsToFloat(g.x);
+  r.slope = unpackHalf2x16(g.y);
+  r.normal = octDecode(unpackSnorm2x16(g.z));
+  r.valid = g.w != 0u;
+  return r;
+}
+
 // An upper bound of SVGF's |grad z(p) . (p - q)| (Eq. 3) from the per-pixel absolute depth
 // gradient: |dz/dx| |dx| + |dz/dy| |dy|, with `offset` = q - p in pixels.
-float depthChangeEstimate(vec4 depth, ivec2 offset) {
-  return depth.y * abs(float(offset.x)) + depth.z * abs(float(offset.y));
+float depthChangeEstimate(Guide p, ivec2 offset) {
+  return p.slope.x * abs(float(offset.x)) + p.slope.y * abs(float(offset.y));
 }
 
 // The joint depth x normal weight of SVGF Eqs. 3 and 4 between p and q.
-float geometryWeight(vec4 depthP, vec3 normalP, ivec2 q, ivec2 offset, float normalPower) {
-  vec4 depthQ = imageLoad(uDepth, q);
-  if (depthQ.w == 0.0) return 0.0;
-  return svgfDepthWeight(depthP.x, depthQ.x, depthChangeEstimate(depthP, offset), pc.sigmaDepth) *
-         normalWeight(normalP, imageLoad(uNormal, q).xyz, normalPower);
+float geometryWeight(Guide p, ivec2 q, ivec2 offset, float normalPower) {
+  Guide g = loadGuide(q);
+  if (!g.valid) return 0.0;
+  return svgfDepthWeight(p.depth, g.depth, depthChangeEstimate(p, offset), pc.sigmaDepth) *
+         normalWeight(p.normal, g.normal, normalPower);
 }
 
 #endif

@@ -30,7 +30,7 @@ SvgfPass::SvgfPass(const vk::Context& ctx, const GBufferPass& gbuffer, const vk:
   m_color = {image("svgf colour history 0"), image("svgf colour history 1")};
   m_moments = {image("svgf moments 0"), image("svgf moments 1")};
   m_integrated = image("svgf integrated");
-  m_depth = image("svgf depth");
+  m_depth = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_UINT, usage, "svgf guide");
   m_variance = image("svgf variance");
   m_ping = image("svgf ping");
   m_pong = image("svgf pong");

@@ -47,7 +47,7 @@ class SvgfPass {
   const vk::Image& m_lighting;
   std::array<vk::Image, 2> m_color;    // colour history (level 0 output), ping-pong by parity
   std::array<vk::Image, 2> m_moments;  // mu_1, mu_2, history length, ping-pong by parity
-  vk::Image m_integrated, m_depth, m_variance, m_ping, m_pong, m_output;
+  vk::Image m_integrated, m_depth, m_variance, m_ping, m_pong, m_output;  // m_depth: the guide (rgba32ui)
   std::array<std::array<vk::DescriptorSet, kSetsPerParity>, 2> m_sets;
   std::unique_ptr<vk::ComputePipeline> m_reproject, m_varianceEstimate, m_atrous;
   uint32_t m_parity = 0;

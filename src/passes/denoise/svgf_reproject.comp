@@ -2,7 +2,8 @@
 // SVGF temporal accumulation (Schied et al. 2017, Section 4.1): reprojects last frame's colour
 // history and luminance moments through the motion vectors (passes/gbuffer/reprojection.glsl
 // rejects taps whose previous surface differs in instance, depth or normal), and blends with
-// this frame's demodulated lighting by Eq. 1. Also writes the per-pixel depth gradient the later stages use.
+// this frame's demodulated lighting by Eq. 1. Also writes the edge-stopping guide
+// (depth, depth gradient, normal; svgf_common.h) the later stages read.
 #include "passes/denoise/svgf_common.h"
 #include "passes/gbuffer/reprojection.glsl"
 
@@ -25,19 +26,19 @@ void main() {
   vec4 position = imageLoad(uPosition, pixel);
   vec3 lighting = sanitize(imageLoad(uLighting, pixel).xyz);
   if (!hasSurface(position)) {
-    imageStore(uDepth, pixel, vec4(0.0));
+    imageStore(uGuide, pixel, uvec4(0u));
     imageStore(uIntegrated, pixel, vec4(lighting, 1.0));
     imageStore(uMoments, pixel, vec4(0.0));
     return;
   }
   float z = position.w;
-  imageStore(uDepth, pixel, vec4(z, depthSlope(pixel, z, ivec2(1, 0)), depthSlope(pixel, z, ivec2(0, 1)), 1.0));
 
   vec3 color = lighting / albedoAt(pixel);
   float l = luminance(color);
   vec2 moments = vec2(l, l * l);
 
   vec3 normal = imageLoad(uNormal, pixel).xyz;
+  imageStore(uGuide, pixel, packGuide(z, vec2(depthSlope(pixel, z, ivec2(1, 0)), depthSlope(pixel, z, ivec2(0, 1))), normal));
   vec4 motion = imageLoad(uMotion, pixel);
   vec3 prevColor = vec3(0.0);
   vec3 prevMoments = vec3(0.0);  // mu_1, mu_2, history length

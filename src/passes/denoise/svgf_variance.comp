@@ -13,10 +13,10 @@ const float kSpatialLuminanceSigma = 10.0;
 void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (!inScreen(pixel)) return;
-  vec4 depth = imageLoad(uDepth, pixel);
+  Guide guide = loadGuide(pixel);
   vec4 integrated = imageLoad(uIntegrated, pixel);
   vec4 moments = imageLoad(uMoments, pixel);
-  if (depth.w == 0.0) {
+  if (!guide.valid) {
     imageStore(uAtrousOut, pixel, vec4(integrated.xyz, 0.0));
     imageStore(uVariance, pixel, vec4(0.0, 0.0, 0.0, 1.0));
     return;
@@ -25,7 +25,6 @@ void main() {
   vec3 color = integrated.xyz;
   float variance;
   if (historyLength < float(pc.spatialHistory)) {
-    vec3 normal = imageLoad(uNormal, pixel).xyz;
     float l = luminance(color);
     vec3 colorSum = vec3(0.0);
     vec2 momentSum = vec2(0.0);
@@ -35,7 +34,7 @@ void main() {
         ivec2 offset = ivec2(dx, dy);
         ivec2 q = pixel + offset;
         if (!inScreen(q)) continue;
-        float w = geometryWeight(depth, normal, q, offset, pc.normalPower);
+        float w = geometryWeight(guide, q, offset, pc.normalPower);
         if (w <= 0.0) continue;
         vec3 cq = imageLoad(uIntegrated, q).xyz;
         w *= svgfLuminanceWeight(l, luminance(cq), 1.0, kSpatialLuminanceSigma * max(l, 1e-3));
