@@ -26,20 +26,7 @@ layout(location = kPathPayloadShadow) rayPayloadEXT uint shadowVisible;
 
 // ---- Lights -----------------------------------------------------------------------------------
 
-// Probability that the source distribution picks light `index`.
-float sourceLightPdf(uint index) {
-  return pc.source == kSourcePower ? uAlias.entries[index].pdf : 1.0 / float(pc.lightCount);
-}
-
-uint sampleSourceLight(inout Rng rng) {
-  float u0 = rngNext(rng);
-  float u1 = rngNext(rng);
-  if (pc.source == kSourcePower) {
-    uint bucket = aliasBucket(u0, pc.lightCount);
-    return aliasResolve(bucket, uAlias.entries[bucket], u1);
-  }
-  return min(uint(u0 * float(pc.lightCount)), pc.lightCount - 1u);
-}
+#include "glsl/light_source.glsl"
 
 // The light index of the triangle a bounce ray hit (kNoEmitter if it is not a light); see the
 // lookup's layout in indirect_io.h.

@@ -85,20 +85,8 @@ bool similarSurface(GSurface a, float expectedDepth, GSurface b) {
 
 // ---- Lights -----------------------------------------------------------------------------------
 
-// Probability of choosing light `index` from the candidate source distribution.
-float sourceLightPdf(uint index) {
-  return pc.source == kSourcePower ? uAlias.entries[index].pdf : 1.0 / float(pc.lightCount);
-}
-
-uint sampleSourceLight(inout Rng rng) {
-  float u0 = rngNext(rng);
-  float u1 = rngNext(rng);
-  if (pc.source == kSourcePower) {
-    uint bucket = aliasBucket(u0, pc.lightCount);
-    return aliasResolve(bucket, uAlias.entries[bucket], u1);
-  }
-  return min(uint(u0 * float(pc.lightCount)), pc.lightCount - 1u);
-}
+// sourceLightPdf, sampleSourceLight: the candidate source distribution.
+#include "glsl/light_source.glsl"
 
 struct LightEval {
   vec3 contribution;  // BRDF x cos x incident: the reflected radiance if visible, before W
