@@ -147,8 +147,7 @@ int runRender(const RenderOptions& options) {
   } else {
     PngOptions png;
     png.exposure = options.exposure;
-    const bool beauty = aov == render::Aov::Color || aov == render::Aov::Emission || aov == render::Aov::Direct ||
-                        aov == render::Aov::Indirect || aov == render::Aov::Denoised;
+    const bool beauty = render::isRadianceAov(aov);
     png.toneMap = beauty ? ToneMap::Aces : ToneMap::None;
     png.srgbEncode = beauty || aov == render::Aov::Albedo;
     writePng(options.out, beauty || aov == render::Aov::Albedo ? raw : render::displayAov(aov, raw), png);

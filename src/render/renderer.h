@@ -144,4 +144,11 @@ class Renderer {
 // motion as 0.5 + offset / 16 px, scalars as grey).
 ImageF displayAov(Aov aov, const ImageF& raw);
 
+// AOVs that hold radiance (colour, emission, direct, indirect, denoised): PNGs and the viewer
+// tone-map them (ACES, sRGB); albedo is sRGB-encoded as it is; the rest go through displayAov.
+inline bool isRadianceAov(Aov aov) {
+  return aov == Aov::Color || aov == Aov::Emission || aov == Aov::Direct || aov == Aov::Indirect ||
+         aov == Aov::Denoised;
+}
+
 }  // namespace restir::render

@@ -66,7 +66,7 @@ class GlfwSession {
 };
 
 // How render_command.cpp writes PNGs of each AOV, as present-pass settings and the CPU mapping.
-bool isBeauty(render::Aov aov) { return aov == render::Aov::Color || aov == render::Aov::Emission; }
+bool isBeauty(render::Aov aov) { return render::isRadianceAov(aov); }
 
 ImageF displayImageOf(render::Aov aov, const ImageF& raw) {
   return isBeauty(aov) || aov == render::Aov::Albedo ? raw : render::displayAov(aov, raw);
