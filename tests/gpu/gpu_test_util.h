@@ -2,11 +2,14 @@
 // pinhole-camera maths in double precision (independent of the shaders' float code).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
 #include "render/renderer.h"
@@ -111,6 +114,80 @@ inline bool intersectPlane(glm::dvec3 o, glm::dvec3 dir, glm::dvec3 n, double d,
   if (t <= 0.0) return false;
   hit = o + t * dir;
   return true;
+}
+
+// ---- Disocclusion (Denoise.SvgfDoesNotGhostBehindMovingQuad, Accumulation.NoGhostBehindMovingQuad)
+
+// A green quad moving across a white plane at 0.12 units per frame, lit by one point light at
+// the camera (no visible shadows, so what differs between frames is history).
+struct MovingQuadScene {
+  TestScene t;
+  uint32_t plane = 0, mover = 0;
+  scene::Camera camera;
+  // The scene with the quad static where it is at frame f (for the reference of that frame).
+  scene::Scene frozenAt(uint32_t f) const {
+    scene::Scene s = t.scene;
+    s.instances[mover].motion = scene::InstanceMotion{};
+    s.instances[mover].worldFromObject = glm::translate(glm::mat4(1.0f), float(f) * t.scene.instances[mover].motion.velocity);
+    return s;
+  }
+};
+
+inline MovingQuadScene movingQuadScene() {
+  MovingQuadScene m;
+  m.plane = m.t.addQuad({0, 0, -1}, {20, 0, 0}, {0, -20, 0}, makeMaterial({0.8f, 0.8f, 0.8f, 1}, 1, 0));
+  m.mover = m.t.addQuad({-1.2f, 0, 0.5f}, {0.4f, 0, 0}, {0, -0.4f, 0}, makeMaterial({0.2f, 0.9f, 0.2f, 1}, 1, 0));
+  m.t.scene.instances[m.mover].motion.type = scene::InstanceMotion::Type::Linear;
+  m.t.scene.instances[m.mover].motion.velocity = glm::vec3(0.12f, 0, 0);
+  scene::PunctualLight light;
+  light.position = {0, 0, 4};
+  light.intensity = 10.0f;
+  m.t.scene.punctualLights.push_back(light);
+  m.camera = lookAt({0, 0, 4}, {0, 0, 0}, glm::radians(45.0f));
+  return m;
+}
+
+// Errors on the plane pixels the quad covered 1-4 frames before the last, relative to the
+// plane's mean in `truth` (green channel): `signedGreen` is the mean signed error in green (a
+// ghost of the quad is positive), `absolute` the mean absolute error over RGB. `coverage` holds
+// each frame's motion target (z = instance id).
+struct DisocclusionError {
+  int uncovered = 0;
+  double signedGreen = 0.0;
+  double absolute = 0.0;
+};
+
+inline DisocclusionError disocclusionError(const MovingQuadScene& m, const std::vector<ImageF>& coverage,
+                                           const ImageF& result, const ImageF& truth) {
+  const size_t frames = coverage.size();
+  const ImageF& last = coverage.back();
+  double planeMean = 0.0;
+  int planePixels = 0;
+  for (uint32_t y = 0; y < last.height; ++y)
+    for (uint32_t x = 0; x < last.width; ++x)
+      if (uint32_t(last.at(x, y)[2]) == m.plane) {
+        planeMean += truth.at(x, y)[1];
+        ++planePixels;
+      }
+  planeMean /= std::max(planePixels, 1);
+  DisocclusionError e;
+  for (uint32_t y = 0; y < last.height; ++y) {
+    for (uint32_t x = 0; x < last.width; ++x) {
+      if (uint32_t(last.at(x, y)[2]) != m.plane) continue;
+      bool wasCovered = false;
+      for (size_t back = 1; back <= 4 && back < frames; ++back)
+        wasCovered |= int(coverage[frames - 1 - back].at(x, y)[2]) == int(m.mover);
+      if (!wasCovered) continue;
+      ++e.uncovered;
+      for (int c = 0; c < 3; ++c) e.absolute += std::abs(double(result.at(x, y)[c]) - truth.at(x, y)[c]) / planeMean / 3.0;
+      e.signedGreen += (double(result.at(x, y)[1]) - truth.at(x, y)[1]) / planeMean;
+    }
+  }
+  if (e.uncovered > 0) {
+    e.absolute /= e.uncovered;
+    e.signedGreen /= e.uncovered;
+  }
+  return e;
 }
 
 }  // namespace restir::test

@@ -133,80 +133,48 @@ TEST_F(Accumulation, ReprojectedAccumulationLowersErrorWhileCameraMoves) {
 // error, against a render of the last frame with the quad static, stay below 2 % of the
 // plane's mean. Elsewhere on the plane the history is used: at least 80 % of its pixels.
 TEST_F(Accumulation, NoGhostBehindMovingQuad) {
-  TestScene t;
-  const uint32_t plane = t.addQuad({0, 0, -1}, {20, 0, 0}, {0, -20, 0}, makeMaterial({0.8f, 0.8f, 0.8f, 1}, 1, 0));
-  const uint32_t mover = t.addQuad({-1.2f, 0, 0.5f}, {0.4f, 0, 0}, {0, -0.4f, 0}, makeMaterial({0.2f, 0.9f, 0.2f, 1}, 1, 0));
-  t.scene.instances[mover].motion.type = scene::InstanceMotion::Type::Linear;
-  t.scene.instances[mover].motion.velocity = glm::vec3(0.12f, 0, 0);
-  scene::PunctualLight light;
-  light.position = {0, 0, 4};
-  light.intensity = 10.0f;
-  t.scene.punctualLights.push_back(light);
-  const scene::Camera camera = lookAt({0, 0, 4}, {0, 0, 0}, glm::radians(45.0f));
+  const MovingQuadScene m = movingQuadScene();
   const uint32_t w = 64, h = 48, frames = 9;
-
   render::RendererSettings settings = accumulationSettings(w, h, true, 0.9f);
   settings.jitter = false;
   settings.indirect.enabled = false;
-  render::Renderer r(gpuContext(), t.scene, settings);
+  render::Renderer r(gpuContext(), m.t.scene, settings);
   std::vector<ImageF> coverage;
   for (uint32_t f = 0; f < frames; ++f) {
     render::FrameInput in;
-    in.camera = in.prevCamera = camera;
+    in.camera = in.prevCamera = m.camera;
     in.frame = float(f);
     in.frameIndex = f;
     r.render(in);
     coverage.push_back(r.readbackTarget(GBufferTarget::Motion));
   }
-  const ImageF result = r.readback(Aov::Color);
   const ImageF history = r.readbackImage(r.accumulationImage());
-  TestScene still = t;
-  still.scene.instances[mover].motion = scene::InstanceMotion{};
-  still.scene.instances[mover].worldFromObject =
-      glm::translate(glm::mat4(1.0f), float(frames - 1) * t.scene.instances[mover].motion.velocity);
   render::RendererSettings refSettings = settings;
   refSettings.accumulate = false;
-  render::Renderer ref(gpuContext(), still.scene, refSettings);
+  const scene::Scene frozen = m.frozenAt(frames - 1);  // the Renderer keeps a reference to it
+  render::Renderer ref(gpuContext(), frozen, refSettings);
   render::FrameInput in;
-  in.camera = in.prevCamera = camera;
+  in.camera = in.prevCamera = m.camera;
   in.frameIndex = frames - 1;
   ref.render(in);
-  const ImageF truth = ref.readback(Aov::Color);
+  const DisocclusionError e = disocclusionError(m, coverage, r.readback(Aov::Color), ref.readback(Aov::Color));
 
-  double planeMean = 0.0, errSum = 0.0, signedSum = 0.0;
-  int planePixels = 0, uncovered = 0, withHistory = 0, steady = 0;
+  // Plane pixels the quad never covered keep their history.
+  int withHistory = 0, steady = 0;
   for (uint32_t y = 0; y < h; ++y)
     for (uint32_t x = 0; x < w; ++x) {
-      if (uint32_t(coverage.back().at(x, y)[2]) != plane) continue;
-      planeMean += truth.at(x, y)[1];
-      ++planePixels;
+      bool everCovered = false;
+      for (const ImageF& c : coverage) everCovered |= int(c.at(x, y)[2]) == int(m.mover);
+      if (everCovered || uint32_t(coverage.back().at(x, y)[2]) != m.plane) continue;
+      ++steady;
+      withHistory += history.at(x, y)[3] > 1.5f ? 1 : 0;
     }
-  planeMean /= planePixels;
-  for (uint32_t y = 0; y < h; ++y) {
-    for (uint32_t x = 0; x < w; ++x) {
-      if (uint32_t(coverage.back().at(x, y)[2]) != plane) continue;
-      bool wasCovered = false;
-      for (uint32_t back = 1; back <= 4; ++back) wasCovered |= int(coverage[frames - 1 - back].at(x, y)[2]) == int(mover);
-      if (!wasCovered) {
-        bool everCovered = false;
-        for (const ImageF& c : coverage) everCovered |= int(c.at(x, y)[2]) == int(mover);
-        if (!everCovered) {
-          ++steady;
-          withHistory += history.at(x, y)[3] > 1.5f ? 1 : 0;
-        }
-        continue;
-      }
-      ++uncovered;
-      for (int c = 0; c < 3; ++c) errSum += std::abs(double(result.at(x, y)[c]) - truth.at(x, y)[c]) / planeMean / 3.0;
-      signedSum += (double(result.at(x, y)[1]) - truth.at(x, y)[1]) / planeMean;
-    }
-  }
   std::printf("disocclusion: %d uncovered px, mean signed error (green) %.4f, mean absolute error %.4f of the "
               "plane's mean; %d of %d never-covered plane px use history\n",
-              uncovered, signedSum / std::max(uncovered, 1), errSum / std::max(uncovered, 1), withHistory, steady);
-  ASSERT_GT(uncovered, 20);
-  EXPECT_LT(std::abs(signedSum / uncovered), 0.02);
-  EXPECT_LT(errSum / uncovered, 0.02);
+              e.uncovered, e.signedGreen, e.absolute, withHistory, steady);
+  ASSERT_GT(e.uncovered, 20);
+  EXPECT_LT(std::abs(e.signedGreen), 0.02);
+  EXPECT_LT(e.absolute, 0.02);
   EXPECT_GT(withHistory, int(0.8 * steady));
 }
 

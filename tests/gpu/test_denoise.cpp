@@ -293,64 +293,27 @@ TEST_F(Denoise, SvgfIsTemporallyStable) {
 // must be below 5 % of the plane's mean and the mean absolute error below 15 % (one-frame history
 // is still noisy where indirect light is on).
 TEST_F(Denoise, SvgfDoesNotGhostBehindMovingQuad) {
-  TestScene t;
-  const uint32_t plane = t.addQuad({0, 0, -1}, {20, 0, 0}, {0, -20, 0}, makeMaterial({0.8f, 0.8f, 0.8f, 1}, 1, 0));
-  const uint32_t mover = t.addQuad({-1.2f, 0, 0.5f}, {0.4f, 0, 0}, {0, -0.4f, 0}, makeMaterial({0.2f, 0.9f, 0.2f, 1}, 1, 0));
-  t.scene.instances[mover].motion.type = scene::InstanceMotion::Type::Linear;
-  t.scene.instances[mover].motion.velocity = glm::vec3(0.12f, 0, 0);
-  scene::PunctualLight light;
-  light.position = {0, 0, 4};
-  light.intensity = 10.0f;
-  t.scene.punctualLights.push_back(light);
-  const scene::Camera camera = lookAt({0, 0, 4}, {0, 0, 0}, glm::radians(45.0f));
+  const MovingQuadScene m = movingQuadScene();
   const uint32_t w = 64, h = 48, frames = 9;
-
-  render::Renderer svgf(gpuContext(), t.scene, settingsFor(w, h, DenoiseMode::Svgf));
+  render::Renderer svgf(gpuContext(), m.t.scene, settingsFor(w, h, DenoiseMode::Svgf));
   std::vector<ImageF> coverage;
   for (uint32_t f = 0; f < frames; ++f) {
     render::FrameInput in;
-    in.camera = camera;
-    in.prevCamera = camera;
+    in.camera = in.prevCamera = m.camera;
     in.frame = float(f);
     in.frameIndex = f;
     svgf.render(in);
     coverage.push_back(svgf.readbackTarget(GBufferTarget::Motion));
   }
-  const ImageF denoised = svgf.readback(Aov::Color);
-  TestScene still = t;
-  still.scene.instances[mover].motion = scene::InstanceMotion{};
-  still.scene.instances[mover].worldFromObject =
-      glm::translate(glm::mat4(1.0f), float(frames - 1) * t.scene.instances[mover].motion.velocity);
   render::RendererSettings ref = settingsFor(w, h, DenoiseMode::None);
   ref.accumulate = true;
-  const ImageF truth = renderFrames(still.scene, camera, ref, 64, Aov::Color);
-
-  double planeMean = 0.0, errSum = 0.0, signedSum = 0.0;
-  int planePixels = 0, uncovered = 0;
-  for (uint32_t y = 0; y < h; ++y) {
-    for (uint32_t x = 0; x < w; ++x) {
-      if (uint32_t(coverage.back().at(x, y)[2]) != plane) continue;
-      planeMean += truth.at(x, y)[1];
-      ++planePixels;
-    }
-  }
-  planeMean /= planePixels;
-  for (uint32_t y = 0; y < h; ++y) {
-    for (uint32_t x = 0; x < w; ++x) {
-      if (uint32_t(coverage.back().at(x, y)[2]) != plane) continue;
-      bool wasCovered = false;
-      for (uint32_t back = 1; back <= 4; ++back) wasCovered |= int(coverage[frames - 1 - back].at(x, y)[2]) == int(mover);
-      if (!wasCovered) continue;
-      ++uncovered;
-      for (int c = 0; c < 3; ++c) errSum += std::abs(double(denoised.at(x, y)[c]) - truth.at(x, y)[c]) / planeMean / 3.0;
-      signedSum += (double(denoised.at(x, y)[1]) - truth.at(x, y)[1]) / planeMean;
-    }
-  }
+  const ImageF truth = renderFrames(m.frozenAt(frames - 1), m.camera, ref, 64, Aov::Color);
+  const DisocclusionError e = disocclusionError(m, coverage, svgf.readback(Aov::Color), truth);
   std::printf("disocclusion: %d uncovered px, mean signed error (green) %.4f, mean absolute error %.4f of the "
-              "plane's mean\n", uncovered, signedSum / std::max(uncovered, 1), errSum / std::max(uncovered, 1));
-  ASSERT_GT(uncovered, 20);
-  EXPECT_LT(std::abs(signedSum / uncovered), 0.05);
-  EXPECT_LT(errSum / uncovered, 0.15);
+              "plane's mean\n", e.uncovered, e.signedGreen, e.absolute);
+  ASSERT_GT(e.uncovered, 20);
+  EXPECT_LT(std::abs(e.signedGreen), 0.05);
+  EXPECT_LT(e.absolute, 0.15);
 }
 
 // The fraction of pixels with a surface whose SVGF history is longer than one frame.
