@@ -244,6 +244,7 @@ ImageF downscale2(const ImageF& src) {
 }
 
 struct CyclesReference {
+  std::string file;  // the .exr.json's name in reference/
   ImageF image;  // at half the reference's resolution
   scene::Camera camera;
   uint32_t maxBounces = 8;
@@ -261,6 +262,7 @@ std::optional<CyclesReference> loadCycles(const std::filesystem::path& dir, cons
     std::ifstream js(e.path().string() + ".json");
     const nlohmann::json j = nlohmann::json::parse(js);
     CyclesReference r;
+    r.file = name + ".json";
     r.image = downscale2(readExr(e.path().string()));
     const auto& c = j.at("camera");
     r.camera.position = glm::vec3(c["position"][0], c["position"][1], c["position"][2]);
@@ -324,6 +326,40 @@ INSTANTIATE_TEST_SUITE_P(AnalyticLightTests, ReferenceVsCycles,
                          ::testing::Values("PointOverPlane", "SpotOverPlane", "SpotHardOverPlane",
                                            "DirectionalOverPlane", "EmissiveQuadFacing", "EmissiveSquareOverPlane",
                                            "ManyLightsRoom"),
+                         [](const auto& p) { return std::string(p.param); });
+
+class ReferenceVsCyclesPrincipled : public GpuTest, public ::testing::WithParamInterface<const char*> {};
+
+// The scenes with a Principled-BSDF Cycles reference and a black world (restir has no
+// environment light, so the references lit by a white world are not comparable): reference
+// mode with the full glTF BRDF at half the reference's resolution, 32 spp, Cycles' bounce limit.
+// The mean ratio and relMSE are printed and recorded for docs/quality.md, which explains the
+// model differences (Disney vs Lambert diffuse, glTF's (1 - F) diffuse scaling, BLEND and
+// transmission rendered opaque; on CornellBox's albedo-1 ceiling and emitter, 0.27 m apart, the
+// inter-reflections amplify them to a 20 % darker image). Asserted only within 25 %: a gross
+// error (emission clamped to 1, a lost light) fails it, the model differences do not.
+TEST_P(ReferenceVsCyclesPrincipled, ReportsError) {
+  RESTIR_REQUIRE_SHARED_SCENES(dir);
+  const std::string name = GetParam();
+  const std::filesystem::path sceneDir = dir / name;
+  const auto ref = loadCycles(sceneDir, "cycles_");
+  ASSERT_TRUE(ref) << "no cycles reference in " << sceneDir;
+  std::ifstream js(sceneDir / "reference" / ref->file);
+  const std::string scenePath = (dir / nlohmann::json::parse(js).at("scene").get<std::string>()).string();
+  const scene::Scene s = scene::loadScene(scenePath);
+  const ImageF img = renderReferenceMode(s, ref->camera, ref->image.width, ref->image.height, 32,
+                                         ref->maxBounces + 1, /*lambert=*/false, 7);
+  ASSERT_TRUE(allFinite(img));
+  const ImageError e = compareImages(img, ref->image);
+  std::cout << fmt::format("{}: reference mean {:.5f}, Cycles {:.5f}, ratio {:.4f}, relMSE {:.4g}\n", name, e.meanA,
+                           e.meanB, e.meanA / e.meanB, e.relMse);
+  RecordProperty("mean_ratio", fmt::format("{:.4f}", e.meanA / e.meanB));
+  RecordProperty("relmse", fmt::format("{:.4g}", e.relMse));
+  EXPECT_NEAR(e.meanA / e.meanB, 1.0, 0.25);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedScenes, ReferenceVsCyclesPrincipled,
+                         ::testing::Values("CornellBox", "EmissiveStrengthTest", "LightsPunctualLamp"),
                          [](const auto& p) { return std::string(p.param); });
 
 // ---- Real time converges to the reference -----------------------------------------------------
