@@ -294,6 +294,20 @@ ImageF renderReferenceMode(const scene::Scene& s, const scene::Camera& cam, uint
   return r.readback(Aov::Color);
 }
 
+// Reference mode (32 spp, Cycles' bounce limit, seed 7) against a Cycles reference: the error,
+// printed and recorded as test properties (mean_ratio, relmse) for docs/quality.md.
+ImageError compareWithCycles(const std::string& name, const scene::Scene& s, const CyclesReference& ref, bool lambert) {
+  const ImageF img = renderReferenceMode(s, ref.camera, ref.image.width, ref.image.height, 32, ref.maxBounces + 1,
+                                         lambert, 7);
+  EXPECT_TRUE(allFinite(img));
+  const ImageError e = compareImages(img, ref.image);
+  std::cout << fmt::format("{}: reference mean {:.5f}, Cycles {:.5f}, ratio {:.4f}, relMSE {:.4g}\n", name, e.meanA,
+                           e.meanB, e.meanA / e.meanB, e.relMse);
+  ::testing::Test::RecordProperty("mean_ratio", fmt::format("{:.4f}", e.meanA / e.meanB));
+  ::testing::Test::RecordProperty("relmse", fmt::format("{:.4g}", e.relMse));
+  return e;
+}
+
 class ReferenceVsCycles : public GpuTest, public ::testing::WithParamInterface<const char*> {};
 
 // Lambert-only reference mode against Cycles' exact-Lambert renders, at half their resolution
@@ -311,14 +325,7 @@ TEST_P(ReferenceVsCycles, LambertSceneMeanWithinTwoPercent) {
   // glTF's diffuse lobe is scaled by (1 - metalness), so metalness goes to 0 here (ManyLightsRoom's
   // gold box would otherwise be black).
   for (scene::Material& m : s.materials) m.metallicFactor = 0.0f;
-  const ImageF img = renderReferenceMode(s, ref->camera, ref->image.width, ref->image.height, 32,
-                                         ref->maxBounces + 1, /*lambert=*/true, 7);
-  ASSERT_TRUE(allFinite(img));
-  const ImageError e = compareImages(img, ref->image);
-  std::cout << fmt::format("{}: reference mean {:.5f}, Cycles {:.5f}, ratio {:.4f}, relMSE {:.4g}\n", name, e.meanA,
-                           e.meanB, e.meanA / e.meanB, e.relMse);
-  RecordProperty("mean_ratio", fmt::format("{:.4f}", e.meanA / e.meanB));
-  RecordProperty("relmse", fmt::format("{:.4g}", e.relMse));
+  const ImageError e = compareWithCycles(name, s, *ref, /*lambert=*/true);
   EXPECT_NEAR(e.meanA / e.meanB, 1.0, 0.02);
 }
 
@@ -346,15 +353,7 @@ TEST_P(ReferenceVsCyclesPrincipled, ReportsError) {
   ASSERT_TRUE(ref) << "no cycles reference in " << sceneDir;
   std::ifstream js(sceneDir / "reference" / ref->file);
   const std::string scenePath = (dir / nlohmann::json::parse(js).at("scene").get<std::string>()).string();
-  const scene::Scene s = scene::loadScene(scenePath);
-  const ImageF img = renderReferenceMode(s, ref->camera, ref->image.width, ref->image.height, 32,
-                                         ref->maxBounces + 1, /*lambert=*/false, 7);
-  ASSERT_TRUE(allFinite(img));
-  const ImageError e = compareImages(img, ref->image);
-  std::cout << fmt::format("{}: reference mean {:.5f}, Cycles {:.5f}, ratio {:.4f}, relMSE {:.4g}\n", name, e.meanA,
-                           e.meanB, e.meanA / e.meanB, e.relMse);
-  RecordProperty("mean_ratio", fmt::format("{:.4f}", e.meanA / e.meanB));
-  RecordProperty("relmse", fmt::format("{:.4g}", e.relMse));
+  const ImageError e = compareWithCycles(name, scene::loadScene(scenePath), *ref, /*lambert=*/false);
   EXPECT_NEAR(e.meanA / e.meanB, 1.0, 0.25);
 }
 
