@@ -27,7 +27,7 @@ void main() {
   vec4 centre = imageLoad(uAtrousIn, pixel);
   Guide guide = loadGuide(pixel);
   if (!guide.valid) {
-    imageStore(uAtrousOut, pixel, centre);
+    imageStore(uAtrousOut, pixel, centre);  // already in half range
     if (pc.lastIteration != 0u) imageStore(uOutput, pixel, vec4(centre.xyz, 1.0));
     return;
   }
@@ -54,6 +54,6 @@ void main() {
   }
   // The centre tap has w = h(0) > 0.
   vec4 filtered = vec4(colorSum / weightSum, varianceSum / (weightSum * weightSum));
-  imageStore(uAtrousOut, pixel, filtered);
+  imageStore(uAtrousOut, pixel, toHalfRange(filtered));
   if (pc.lastIteration != 0u) imageStore(uOutput, pixel, vec4(filtered.xyz * albedoAt(pixel), 1.0));
 }

@@ -7,17 +7,23 @@
 layout(local_size_x = kDenoiseGroupSize, local_size_y = kDenoiseGroupSize) in;
 
 layout(set = 1, binding = kSvgfBindingLighting, rgba32f) uniform readonly image2D uLighting;
-layout(set = 1, binding = kSvgfBindingPrevColor, rgba32f) uniform readonly image2D uPrevColor;
+layout(set = 1, binding = kSvgfBindingPrevColor, rgba16f) uniform readonly image2D uPrevColor;
 layout(set = 1, binding = kSvgfBindingPrevMoments, rgba32f) uniform readonly image2D uPrevMoments;
 layout(set = 1, binding = kSvgfBindingMoments, rgba32f) uniform image2D uMoments;
-layout(set = 1, binding = kSvgfBindingIntegrated, rgba32f) uniform image2D uIntegrated;
+layout(set = 1, binding = kSvgfBindingIntegrated, rgba16f) uniform image2D uIntegrated;
 layout(set = 1, binding = kSvgfBindingDepth, rgba32ui) uniform uimage2D uGuide;
 layout(set = 1, binding = kSvgfBindingVariance, rgba32f) uniform writeonly image2D uVariance;
-layout(set = 1, binding = kSvgfBindingAtrousIn, rgba32f) uniform readonly image2D uAtrousIn;
-layout(set = 1, binding = kSvgfBindingAtrousOut, rgba32f) uniform writeonly image2D uAtrousOut;
+layout(set = 1, binding = kSvgfBindingAtrousIn, rgba16f) uniform readonly image2D uAtrousIn;
+layout(set = 1, binding = kSvgfBindingAtrousOut, rgba16f) uniform writeonly image2D uAtrousOut;
 layout(set = 1, binding = kSvgfBindingOutput, rgba32f) uniform writeonly image2D uOutput;
 
 layout(push_constant, scalar) uniform PushBlock { SvgfConstants pc; };
+
+// The colour history and the a-trous levels are rgba16f (half the bandwidth of the 25-tap
+// filter): values are clamped to the largest half, 65504, on the way in (demodulated lighting
+// that large is a firefly; an infinity would spread over the filter window).
+const float kHalfMax = 65504.0;
+vec4 toHalfRange(vec4 v) { return min(v, vec4(kHalfMax)); }
 
 // The per-pixel edge-stopping guide the reprojection stage writes for the later stages, one
 // rgba32ui texel (16 bytes a tap, half of separate depth and normal images): x linear depth

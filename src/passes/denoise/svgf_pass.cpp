@@ -27,13 +27,16 @@ SvgfPass::SvgfPass(const vk::Context& ctx, const GBufferPass& gbuffer, const vk:
   auto image = [&](const char* name) {
     return vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, name);
   };
-  m_color = {image("svgf colour history 0"), image("svgf colour history 1")};
+  auto half = [&](const char* name) {  // svgf_common.h: colour history and a-trous levels
+    return vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R16G16B16A16_SFLOAT, usage, name);
+  };
+  m_color = {half("svgf colour history 0"), half("svgf colour history 1")};
   m_moments = {image("svgf moments 0"), image("svgf moments 1")};
-  m_integrated = image("svgf integrated");
+  m_integrated = half("svgf integrated");
   m_depth = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_UINT, usage, "svgf guide");
   m_variance = image("svgf variance");
-  m_ping = image("svgf ping");
-  m_pong = image("svgf pong");
+  m_ping = half("svgf ping");
+  m_pong = half("svgf pong");
   m_output = image("svgf output");
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
     for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_integrated, &m_depth,

@@ -27,7 +27,7 @@ void main() {
   vec3 lighting = sanitize(imageLoad(uLighting, pixel).xyz);
   if (!hasSurface(position)) {
     imageStore(uGuide, pixel, uvec4(0u));
-    imageStore(uIntegrated, pixel, vec4(lighting, 1.0));
+    imageStore(uIntegrated, pixel, toHalfRange(vec4(lighting, 1.0)));
     imageStore(uMoments, pixel, vec4(0.0));
     return;
   }
@@ -58,6 +58,6 @@ void main() {
     color = mix(prevColor, color, temporalAlpha(historyLength, pc.temporalAlpha));
     moments = mix(prevMoments.xy, moments, temporalAlpha(historyLength, pc.momentsAlpha));
   }
-  imageStore(uIntegrated, pixel, vec4(color, 1.0));
+  imageStore(uIntegrated, pixel, toHalfRange(vec4(color, 1.0)));
   imageStore(uMoments, pixel, vec4(moments, historyLength, 0.0));
 }

@@ -17,7 +17,7 @@ void main() {
   vec4 integrated = imageLoad(uIntegrated, pixel);
   vec4 moments = imageLoad(uMoments, pixel);
   if (!guide.valid) {
-    imageStore(uAtrousOut, pixel, vec4(integrated.xyz, 0.0));
+    imageStore(uAtrousOut, pixel, toHalfRange(vec4(integrated.xyz, 0.0)));
     imageStore(uVariance, pixel, vec4(0.0, 0.0, 0.0, 1.0));
     return;
   }
@@ -52,6 +52,6 @@ void main() {
   } else {
     variance = varianceFromMoments(moments.x, moments.y);
   }
-  imageStore(uAtrousOut, pixel, vec4(color, variance));
+  imageStore(uAtrousOut, pixel, toHalfRange(vec4(color, variance)));
   imageStore(uVariance, pixel, vec4(variance, historyLength, 0.0, 1.0));
 }
