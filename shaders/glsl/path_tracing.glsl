@@ -96,7 +96,7 @@ LightSampleEval evaluateLightSample(PathVertex v, uint lightIndex, vec2 uv) {
   e.targetPdf = 0.0;
   e.sourcePdf = 0.0;
   LightRecord l = uLights.lights[lightIndex];
-  e.isDelta = l.type != kLightTriangle;
+  e.isDelta = lightIsDelta(l);
   LightPoint lp = lightPointFromRandom(l, uv);
   vec3 emission = l.emission;
   if (l.type == kLightTriangle && l.emissiveTexture >= 0) emission *= sampleTexture(l.emissiveTexture, lp.texcoord).xyz;
@@ -109,7 +109,9 @@ LightSampleEval evaluateLightSample(PathVertex v, uint lightIndex, vec2 uv) {
     e.contribution = vec3(0.0);
     e.targetPdf = 0.0;
   }
-  if (!e.isDelta) {
+  if (l.type == kLightEnvironment) {
+    e.sourcePdf = lightPointPdf(l, sourceLightPdf(lightIndex));  // already per steradian
+  } else if (!e.isDelta) {
     float cosY = abs(dot(lp.normal, e.wi));
     e.sourcePdf = areaToSolidAngle(lightPointPdf(l, sourceLightPdf(lightIndex)), e.dist, cosY);
   }
@@ -199,7 +201,15 @@ vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng) {
     // evaluateLightSample rejects the same ones).
     if (!(bs.pdf > 0.0) || dot(v.geoNormal, bs.wi) <= 0.0) break;
     throughput *= bs.weight;
-    if (!traceBounce(v, bs.wi)) break;
+    if (!traceBounce(v, bs.wi)) {
+      // Escaped: the environment's radiance, MIS-weighted against its next-event estimate.
+      if (depth >= firstCounted && pc.environmentLight != kInvalidLight) {
+        uint env = pc.environmentLight;
+        float w = powerHeuristic(bs.pdf, lightPointPdf(uLights.lights[env], sourceLightPdf(env)));
+        radiance += clampContribution(throughput * uLights.lights[env].emission * w);
+      }
+      break;
+    }
     PrimaryPayload hit = payload;
     SurfaceHit h = reconstructSurface(hit, bs.wi);
     if (depth >= firstCounted && (h.emission.x > 0.0 || h.emission.y > 0.0 || h.emission.z > 0.0)) {

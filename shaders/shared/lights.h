@@ -1,7 +1,8 @@
 // Lights on the GPU: one record type for emissive triangles and KHR_lights_punctual point,
-// spot and directional lights, with the code that places a sample on a light and evaluates
-// what it delivers to a surface point. Densities follow ../RESTIR_MATH.md: area measure on
-// triangles; punctual lights are deltas (the sample is the light itself).
+// spot and directional lights and a constant environment, with the code that places a sample
+// on a light and evaluates what it delivers to a surface point. Densities follow
+// ../RESTIR_MATH.md: area measure on triangles, solid angle on the environment (its "area" is
+// the unit sphere of directions); punctual lights are deltas (the sample is the light itself).
 #ifndef RESTIR_LIGHTS_H
 #define RESTIR_LIGHTS_H
 #include "sampling.h"
@@ -12,6 +13,7 @@ RT_CONST uint kLightTriangle = 0u;
 RT_CONST uint kLightPoint = 1u;
 RT_CONST uint kLightSpot = 2u;
 RT_CONST uint kLightDirectional = 3u;
+RT_CONST uint kLightEnvironment = 4u;  // constant radiance from every direction (--environment)
 
 RT_CONST uint kInvalidLight = 0xFFFFFFFFu;
 
@@ -27,7 +29,7 @@ struct LightRecord {
   vec3 p2;            // triangle: vertex 2
   float cosInner;     // spot: cos(innerConeAngle)
   vec3 emission;      // triangle: radiance Le (emissiveFactor x strength); point, spot: intensity
-                      // x colour (cd); directional: illuminance x colour (lx)
+                      // x colour (cd); directional: illuminance x colour (lx); environment: radiance
   float area;         // triangle: area (m^2)
   vec2 uv0;           // triangle: texture coordinates of the vertices (emissive texture)
   vec2 uv1;
@@ -42,7 +44,8 @@ struct LightRecord {
 
 // A point on a light, chosen by two random numbers (stored in reservoirs as `uv`).
 struct LightPoint {
-  vec3 position;  // world space (directional: kDirectionalDistance along the reverse direction)
+  vec3 position;  // world space (directional, environment: kDirectionalDistance along the
+                  // direction towards the light, relative to the receiver)
   vec3 normal;    // triangle: unit geometric normal (front face, counter-clockwise); else 0
   vec2 texcoord;  // triangle: uv for the emissive texture
 };
@@ -58,6 +61,8 @@ RT_FN LightPoint lightPointFromRandom(LightRecord l, vec2 u) {
     p.texcoord = l.uv0 * b.x + l.uv1 * b.y + l.uv2 * b.z;
   } else if (l.type == kLightDirectional) {
     p.position = -l.p1 * kDirectionalDistance;  // offset by the receiver in lightIncident
+  } else if (l.type == kLightEnvironment) {
+    p.position = sampleUniformSphere(u) * kDirectionalDistance;  // likewise
   } else {
     p.position = l.p0;
   }
@@ -87,11 +92,17 @@ RT_FN float rangeWindow(float range, float d) {
 //   triangle:    Le cos(theta_y) / d^2  (area measure; 0 from the back of single-sided ones)
 //   point/spot:  I / d^2 (x cone x range window)
 //   directional: E
+//   environment: L (solid angle measure: the pdf is per steradian, lightPointPdf)
 // `emission` is the light's emission at the point (the record's, times a texel if textured).
 // Returns the unit direction to the light in wi and the distance in dist.
 RT_FN vec3 lightIncident(LightRecord l, LightPoint p, vec3 emission, vec3 x, RT_OUT(vec3) wi, RT_OUT(float) dist) {
   if (l.type == kLightDirectional) {
     wi = -l.p1;
+    dist = kDirectionalDistance;
+    return emission;
+  }
+  if (l.type == kLightEnvironment) {
+    wi = p.position * (1.0f / kDirectionalDistance);
     dist = kDirectionalDistance;
     return emission;
   }
@@ -111,18 +122,27 @@ RT_FN vec3 lightIncident(LightRecord l, LightPoint p, vec3 emission, vec3 x, RT_
 }
 
 // Density of the sample point given the light was chosen with probability pLight:
-// area measure (pLight / area) for triangles, pLight for the delta lights.
+// area measure (pLight / area) for triangles, solid angle (pLight / 4 pi) for the environment,
+// pLight for the delta lights.
 RT_FN float lightPointPdf(LightRecord l, float pLight) {
-  return l.type == kLightTriangle ? pLight / max(l.area, 1e-20f) : pLight;
+  if (l.type == kLightTriangle) return pLight / max(l.area, 1e-20f);
+  if (l.type == kLightEnvironment) return pLight * (1.0f / (4.0f * kPi));
+  return pLight;
 }
 
+// Whether BRDF-sampled rays can reach the light (so next-event estimation and BRDF sampling
+// are combined by MIS): triangles and the environment; the punctual lights are deltas.
+RT_FN bool lightIsDelta(LightRecord l) { return l.type != kLightTriangle && l.type != kLightEnvironment; }
+
 // Emitted power (W-like units, luminance) used for power-proportional light selection.
-// Directional lights have no finite power: the caller passes the scene's cross-section area.
+// Directional lights and the environment have no finite power: the caller passes the scene's
+// cross-section area, which receives E (directional) or pi L (environment) per unit area.
 RT_FN float lightPower(LightRecord l, float directionalArea) {
   float lum = luminance(l.emission);
   if (l.type == kLightTriangle) return lum * l.area * kPi * (l.doubleSided != 0u ? 2.0f : 1.0f);
   if (l.type == kLightPoint) return lum * 4.0f * kPi;
   if (l.type == kLightSpot) return lum * kTwoPi * (1.0f - 0.5f * (l.cosInner + l.cosOuter));
+  if (l.type == kLightEnvironment) return lum * kPi * directionalArea;
   return lum * directionalArea;
 }
 

@@ -14,6 +14,15 @@ RT_FN vec3 sampleTriangleBarycentrics(vec2 u) {
   return vec3(b0, b1, 1.0f - b0 - b1);
 }
 
+// A direction uniform on the unit sphere (pdf 1 / (4 pi) in solid angle; pbrt-v4
+// SampleUniformSphere): z = 1 - 2 u.x, phi = 2 pi u.y.
+RT_FN vec3 sampleUniformSphere(vec2 u) {
+  float z = 1.0f - 2.0f * u.x;
+  float r = sqrt(max(0.0f, 1.0f - z * z));
+  float phi = kTwoPi * u.y;
+  return vec3(r * cos(phi), r * sin(phi), z);
+}
+
 // An orthonormal basis around unit n (Duff et al. 2017, "Building an Orthonormal Basis,
 // Revisited", listing 3).
 RT_FN void orthonormalBasis(vec3 n, RT_OUT(vec3) t, RT_OUT(vec3) b) {

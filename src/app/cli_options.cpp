@@ -50,6 +50,12 @@ void addIndirectOptions(CLI::App* cmd, RenderOptions& o, bool spp) {
 
 void addLightingOptions(CLI::App* cmd, RenderOptions& o) {
   auto& d = o.direct;
+  cmd->add_option("--environment", o.environment,
+                  "Constant environment radiance from every direction: one value (grey) or R,G,B; it lights "
+                  "the scene (a light of its own) and is the background")
+      ->delimiter(',')
+      ->expected(1, 3)
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--direct", d.mode,
                   "Direct lighting: preview (no lighting), uniform / power (one light sample), ris (RIS, no "
                   "reuse), restir (RIS + reuse): " + choices(kDirectModes))

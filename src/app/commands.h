@@ -32,6 +32,7 @@ struct RenderOptions {
   passes::DirectLightingSettings direct;
   bool accumulate = false;
   float historyWeight = 0.8f;  // --history-weight: reprojected accumulation while moving
+  std::vector<float> environment;  // --environment: 1 (grey) or 3 (RGB) radiance values; empty = none
   render::RenderMode renderMode = render::RenderMode::Realtime;  // --mode
   passes::IndirectSettings indirect;  // --bounces, --indirect-candidates, --rr-start, --clamp, --indirect
   uint32_t spp = 64;                  // --spp: reference mode's samples per pixel

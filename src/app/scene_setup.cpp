@@ -21,6 +21,16 @@ Setup loadSetup(const RenderOptions& options) {
   }
   setup.scene = scene::loadScene(options.scene, loadOptions);
   for (const auto& w : setup.scene.warnings) log::warn("{}", w);
+  if (options.environment.size() == 2) throw Error("--environment: give one value (grey) or three (R,G,B)", 2);
+  if (options.environment.size() == 1) setup.scene.environment = glm::vec3(options.environment[0]);
+  if (options.environment.size() == 3) {
+    setup.scene.environment = glm::vec3(options.environment[0], options.environment[1], options.environment[2]);
+  }
+  if (setup.scene.emissiveTriangles.empty() && setup.scene.punctualLights.empty() &&
+      setup.scene.environment == glm::vec3(0.0f)) {
+    log::warn("{}: the scene has no lights; it renders black unless lit by --environment (e.g. --environment 1)",
+              options.scene);
+  }
   setup.loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loadStart).count();
   const scene::Scene& scene = setup.scene;
   if (options.camera >= 0) {

@@ -179,6 +179,7 @@ void Renderer::render(const FrameInput& input) {
   frame.resolution = glm::vec2(float(m_settings.width), float(m_settings.height));
   frame.jitter = m_settings.jitter ? jitterOf(input.frameIndex) : glm::vec2(0.0f);
   frame.frameIndex = input.frameIndex;
+  frame.environment = m_scene.scene().environment;
 
   recordSceneAndGBuffer(input, frame);
 
@@ -250,6 +251,7 @@ void Renderer::renderReference(const FrameInput& input, uint32_t samples) {
   frame.prevCamera = frame.camera;
   frame.resolution = glm::vec2(float(m_settings.width), float(m_settings.height));
   frame.frameIndex = input.frameIndex;
+  frame.environment = m_scene.scene().environment;
   if (m_rendered && std::memcmp(&frame.camera, &m_lastCamera, sizeof(m_lastCamera)) != 0) m_reference->reset();
   recordSceneAndGBuffer(input, frame);  // the G-buffer also gives the reference pass its frame constants
   m_timer.begin(m_cmd, "reference");

@@ -93,6 +93,14 @@ LightList buildLightList(const Scene& scene) {
     }
     list.lights.push_back(r);
   }
+  if (scene.environment.x > 0.0f || scene.environment.y > 0.0f || scene.environment.z > 0.0f) {
+    shared::LightRecord r{};
+    r.type = shared::kLightEnvironment;
+    r.emission = scene.environment;
+    r.emissiveTexture = shared::kNoTexture;
+    list.environmentIndex = uint32_t(list.lights.size());
+    list.lights.push_back(r);
+  }
   // A directional light's "power": its illuminance over the scene's cross-section.
   const Bounds b = scene.bounds();
   const glm::vec3 e = b.valid() ? b.extent() : glm::vec3(1.0f);

@@ -1,5 +1,6 @@
 // The scene's lights as the GPU samples them: emissive triangles first, then punctual lights,
-// as shared::LightRecord, plus an alias table for power-proportional selection.
+// then the environment (Scene::environment, when not black), as shared::LightRecord, plus an
+// alias table for power-proportional selection.
 #pragma once
 
 #include <vector>
@@ -15,6 +16,7 @@ struct LightList {
   std::vector<float> power;                  // per light, shared::lightPower (luminance units)
   std::vector<shared::AliasEntry> powerTable;  // alias table over `power`
   uint32_t triangleCount = 0;                // lights[0, triangleCount) are triangles
+  uint32_t environmentIndex = shared::kInvalidLight;  // the environment's record (the last), if any
 };
 
 LightList buildLightList(const Scene& scene);

@@ -130,6 +130,9 @@ struct Scene {
   std::vector<EmissiveTriangle> emissiveTriangles;
   std::vector<Camera> cameras;  // in glTF order; may be empty
   std::vector<std::string> warnings;
+  // Constant radiance arriving from every direction (--environment; glTF has no environment).
+  // Zero: none. Background pixels show it; it lights the scene as a light of its own.
+  glm::vec3 environment{0.0f};
 
   size_t triangleCount() const;  // over instances
   Bounds bounds() const;         // world space at frame 0

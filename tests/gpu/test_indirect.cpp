@@ -84,6 +84,9 @@ double furnaceExpected(uint32_t bounces) {
   return double(kLe) * (1.0 - std::pow(double(kRho), double(bounces + 1))) / (1.0 - double(kRho));
 }
 
+// Seen from the box's centre.
+scene::Camera furnaceCamera() { return lookAt({0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 1.2f); }
+
 render::RendererSettings furnaceSettings(uint32_t bounces, uint32_t rrStart) {
   render::RendererSettings rs;
   rs.width = rs.height = kFurnaceSize;
@@ -107,9 +110,8 @@ struct FurnaceResult {
 // pixels: one pixel's next-event estimate is heavy-tailed (a light close to a corner), so its
 // sample variance over a few dozen frames is unreliable; a region mean of 64 pixels is close to
 // normal.
-FurnaceResult runFurnace(const render::RendererSettings& rs, uint32_t frames, double expected) {
-  const scene::Scene s = furnaceBox(kRho, kLe);
-  const scene::Camera cam = lookAt({0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 1.2f);
+FurnaceResult runFurnace(const scene::Scene& s, const scene::Camera& cam, const render::RendererSettings& rs,
+                         uint32_t frames, double expected) {
   render::Renderer r(gpuContext(), s, rs);
   constexpr uint32_t kRegion = 8;
   const uint32_t rx = rs.width / kRegion, ry = rs.height / kRegion;
@@ -156,7 +158,8 @@ class IndirectFurnace : public GpuTest {};
 TEST_F(IndirectFurnace, ThreeBouncesGiveTheGeometricSeries) {
   const uint32_t bounces = 3, frames = 48;
   const double expected = furnaceExpected(bounces);
-  const FurnaceResult r = runFurnace(furnaceSettings(bounces, /*rrStart=*/100), frames, expected);
+  const FurnaceResult r = runFurnace(furnaceBox(kRho, kLe), furnaceCamera(), furnaceSettings(bounces, /*rrStart=*/100), frames,
+                                    expected);
   std::cout << fmt::format("furnace N=3: colour {:.5f} +- {:.5f} (expected {:.5f}), direct {:.5f}, indirect {:.5f}, "
                            "worst region {:.2f} sigma ({})\n",
                            r.color.mean, r.color.se, expected, r.direct.mean, r.indirect.mean, r.worstRegionSigma,
@@ -174,7 +177,8 @@ TEST_F(IndirectFurnace, ThreeBouncesGiveTheGeometricSeries) {
 TEST_F(IndirectFurnace, ManyBouncesWithRouletteGiveLeOverOneMinusRho) {
   const uint32_t bounces = 16, frames = 48;
   const double expected = furnaceExpected(bounces);
-  const FurnaceResult r = runFurnace(furnaceSettings(bounces, /*rrStart=*/2), frames, expected);
+  const FurnaceResult r = runFurnace(furnaceBox(kRho, kLe), furnaceCamera(), furnaceSettings(bounces, /*rrStart=*/2), frames,
+                                    expected);
   std::cout << fmt::format("furnace N=16 RR: colour {:.5f} +- {:.5f} (expected {:.5f}, Le/(1-rho) = {:.5f}), worst "
                            "region {:.2f} sigma\n",
                            r.color.mean, r.color.se, expected, kLe / (1.0 - kRho), r.worstRegionSigma);
@@ -191,7 +195,7 @@ TEST_F(IndirectFurnace, ManyBouncesWithRouletteGiveLeOverOneMinusRho) {
 // standard error. The same image for the same seed, whatever the batching.
 TEST_F(IndirectFurnace, ReferenceModeGivesTheGeometricSeriesAndIsDeterministic) {
   const scene::Scene s = furnaceBox(kRho, kLe);
-  const scene::Camera cam = lookAt({0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 1.2f);
+  const scene::Camera cam = furnaceCamera();
   render::RendererSettings rs = furnaceSettings(4, 2);
   rs.mode = render::RenderMode::Reference;
   rs.direct.lambertOnly = true;
@@ -275,6 +279,73 @@ std::optional<CyclesReference> loadCycles(const std::filesystem::path& dir, cons
   return std::nullopt;
 }
 
+// ---- Constant environment ----------------------------------------------------------------------
+
+// A Lambert plane (albedo kRho) under a constant environment of radiance L, nothing else: every
+// point sees the environment over its whole hemisphere and the plane never sees itself, so the
+// reflected radiance is rho L after one reflection and nothing more, whatever --bounces says.
+scene::Scene planeUnderEnvironment(float environment) {
+  TestScene t;
+  t.addQuad({0, 0, -1}, {20, 0, 0}, {0, -20, 0}, makeMaterial({kRho, kRho, kRho, 1}, 1, 0));
+  t.scene.environment = glm::vec3(environment);
+  return t.scene;
+}
+
+class Environment : public GpuTest {};
+
+// Real time (power light sampling of the only light, the environment; 3 bounces):
+// colour rho L, direct rho L, indirect 0, every 8 x 8 region within 4.5 of its standard errors;
+// the same tolerances as the furnace.
+TEST_F(Environment, LambertPlaneReflectsRhoTimesL) {
+  const float L = 2.0f;
+  const double expected = kRho * L;
+  const scene::Camera cam = lookAt({0, 0, 4}, {0, 0, 0}, glm::radians(30.0f));
+  // 512 frames: half of the uniform-sphere samples fall below the plane, so a frame is noisier
+  // than in the furnace.
+  const FurnaceResult r = runFurnace(planeUnderEnvironment(L), cam, furnaceSettings(3, 2), 512, expected);
+  std::cout << fmt::format("plane under L = {}: colour {:.5f} +- {:.5f} (expected {:.5f}), direct {:.5f}, indirect "
+                           "{:.5f}, worst region {:.2f} sigma\n",
+                           L, r.color.mean, r.color.se, expected, r.direct.mean, r.indirect.mean, r.worstRegionSigma);
+  EXPECT_NEAR(r.color.mean, expected, 4.0 * r.color.se + 2e-3 * expected);
+  EXPECT_NEAR(r.direct.mean, expected, 4.0 * r.direct.se + 2e-3 * expected);
+  EXPECT_NEAR(r.indirect.mean, 0.0, 1e-6);
+  EXPECT_LT(r.color.se, 2.5e-3 * expected);
+  EXPECT_LT(r.worstRegionSigma, 4.5);
+}
+
+// Reference mode (next-event estimation of the environment and BRDF rays that escape, combined
+// by MIS): the same rho L; and primary rays that miss see L itself (a camera looking away).
+TEST_F(Environment, ReferenceModeReflectsRhoTimesLAndShowsTheBackground) {
+  const float L = 2.0f;
+  const scene::Scene s = planeUnderEnvironment(L);
+  render::RendererSettings rs = furnaceSettings(3, 2);
+  rs.mode = render::RenderMode::Reference;
+  std::vector<double> means;
+  for (uint32_t b = 0; b < 8; ++b) {
+    rs.seed = 2000 + b;
+    render::Renderer r(gpuContext(), s, rs);
+    render::FrameInput in;
+    in.camera = in.prevCamera = lookAt({0, 0, 4}, {0, 0, 0}, glm::radians(30.0f));
+    r.renderReference(in, 8);
+    means.push_back(imageMean(r.readback(Aov::Color)));
+  }
+  const MeanSe m = meanSe(means);
+  std::cout << fmt::format("reference, plane under L = {}: {:.5f} +- {:.5f} (expected {:.5f})\n", L, m.mean, m.se,
+                           kRho * L);
+  EXPECT_NEAR(m.mean, kRho * L, 4.0 * m.se + 2e-3 * kRho * L);
+  EXPECT_LT(m.se, 2.5e-3 * kRho * L);
+
+  render::Renderer away(gpuContext(), s, rs);
+  render::FrameInput in;
+  in.camera = in.prevCamera = lookAt({0, 0, 4}, {0, 0, 8}, glm::radians(30.0f));
+  away.renderReference(in, 2);
+  EXPECT_NEAR(imageMean(away.readback(Aov::Color)), L, 1e-5);
+  render::RendererSettings realtime = furnaceSettings(3, 2);
+  render::Renderer rt(gpuContext(), s, realtime);
+  rt.render(in);
+  EXPECT_NEAR(imageMean(rt.readback(Aov::Color)), L, 1e-5) << "the real-time background";
+}
+
 ImageF renderReferenceMode(const scene::Scene& s, const scene::Camera& cam, uint32_t w, uint32_t h, uint32_t spp,
                            uint32_t bounces, bool lambert, uint32_t seed) {
   render::RendererSettings rs;
@@ -352,13 +423,19 @@ TEST_P(ReferenceVsCyclesPrincipled, ReportsError) {
   const auto ref = loadCycles(sceneDir, "cycles_");
   ASSERT_TRUE(ref) << "no cycles reference in " << sceneDir;
   std::ifstream js(sceneDir / "reference" / ref->file);
-  const std::string scenePath = (dir / nlohmann::json::parse(js).at("scene").get<std::string>()).string();
-  const ImageError e = compareWithCycles(name, scene::loadScene(scenePath), *ref, /*lambert=*/false);
+  const nlohmann::json j = nlohmann::json::parse(js);
+  scene::Scene s = scene::loadScene((dir / j.at("scene").get<std::string>()).string());
+  // Cycles' world colour is a constant environment: restir's --environment.
+  const auto& world = j.at("world_rgb");
+  s.environment = glm::vec3(world[0].get<float>(), world[1].get<float>(), world[2].get<float>());
+  const ImageError e = compareWithCycles(name, s, *ref, /*lambert=*/false);
   EXPECT_NEAR(e.meanA / e.meanB, 1.0, 0.25);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedScenes, ReferenceVsCyclesPrincipled,
-                         ::testing::Values("CornellBox", "EmissiveStrengthTest", "LightsPunctualLamp"),
+                         ::testing::Values("CornellBox", "EmissiveStrengthTest", "LightsPunctualLamp", "AlphaBlendModeTest",
+                                           "Box", "DamagedHelmet", "MetalRoughSpheresNoTextures",
+                                           "NormalTangentMirrorTest", "NormalTangentTest", "TextureCoordinateTest"),
                          [](const auto& p) { return std::string(p.param); });
 
 // ---- Real time converges to the reference -----------------------------------------------------

@@ -128,17 +128,15 @@ TEST(SharedLayout, CameraDataIs64Bytes) {
 
 TEST(SharedLayout, FrameConstantsIs160Bytes) {
   // By hand: 2 x CameraData (64) = 128; vec2 resolution 8 -> 136; vec2 jitter 8 -> 144;
-  // frameIndex + 3 pads, 4 each -> 160. (The same under std140: every member is already at a
-  // multiple of its std140 alignment and 160 is a multiple of 16.)
+  // frameIndex 4 -> 148; vec3 environment 12 -> 160 (scalar layout: the uniform block is
+  // declared scalar, so the vec3 need not start at a multiple of 16).
   RESTIR_EXPECT_SIZE(FrameConstants, 160);
   RESTIR_EXPECT_OFFSET(FrameConstants, camera, 0);
   RESTIR_EXPECT_OFFSET(FrameConstants, prevCamera, 64);
   RESTIR_EXPECT_OFFSET(FrameConstants, resolution, 128);
   RESTIR_EXPECT_OFFSET(FrameConstants, jitter, 136);
   RESTIR_EXPECT_OFFSET(FrameConstants, frameIndex, 144);
-  RESTIR_EXPECT_OFFSET(FrameConstants, pad0, 148);
-  RESTIR_EXPECT_OFFSET(FrameConstants, pad1, 152);
-  RESTIR_EXPECT_OFFSET(FrameConstants, pad2, 156);
+  RESTIR_EXPECT_OFFSET(FrameConstants, environment, 148);
 }
 
 TEST(SharedLayout, PrimaryPayloadIs32Bytes) {

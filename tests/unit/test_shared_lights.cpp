@@ -153,6 +153,42 @@ TEST(SharedLights, DirectionalGivesIlluminanceFromReverseDirection) {
   EXPECT_EQ(lightPointPdf(l, 0.5f), 0.5f);
 }
 
+// The environment: directions uniform on the sphere (mean 0, E[d_i d_j] = delta_ij / 3 within 5
+// sigma for N samples: sd of a component's mean sqrt(1/3N), of a second moment sqrt(4/45N)),
+// radiance L from every direction whatever the receiver, density pLight / 4 pi per steradian,
+// not a delta light, power pi L x the cross-section.
+TEST(SharedLights, EnvironmentIsUniformOverTheSphereWithRadianceL) {
+  LightRecord l{};
+  l.type = kLightEnvironment;
+  l.emission = vec3(2.0f, 1.0f, 0.5f);
+  Rng rng = rngInit(uvec2(3, 4), 5, 6);
+  const int n = 200000;
+  double m[3] = {0, 0, 0}, mm[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int i = 0; i < n; ++i) {
+    const vec2 u(rngNext(rng), rngNext(rng));
+    const LightPoint p = lightPointFromRandom(l, u);
+    vec3 wi;
+    float dist;
+    const vec3 x = i % 2 ? vec3(0.0f) : vec3(10.0f, -3.0f, 2.0f);
+    const vec3 e = lightIncident(l, p, l.emission, x, wi, dist);
+    ASSERT_EQ(e, l.emission);
+    ASSERT_EQ(dist, kDirectionalDistance);
+    ASSERT_NEAR(length(wi), 1.0f, 1e-5f);
+    for (int a = 0; a < 3; ++a) {
+      m[a] += wi[a];
+      for (int b = 0; b < 3; ++b) mm[a][b] += double(wi[a]) * wi[b];
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(m[a] / n, 0.0, 5.0 * std::sqrt(1.0 / (3.0 * n))) << a;
+    for (int b = 0; b < 3; ++b)
+      EXPECT_NEAR(mm[a][b] / n, a == b ? 1.0 / 3.0 : 0.0, 5.0 * std::sqrt(4.0 / (45.0 * n))) << a << b;
+  }
+  EXPECT_FLOAT_EQ(lightPointPdf(l, 0.5f), float(0.5 / (4.0 * kPiD)));
+  EXPECT_FALSE(lightIsDelta(l));
+  EXPECT_FLOAT_EQ(lightPower(l, 3.0f), luminance(l.emission) * float(kPiD) * 3.0f);
+}
+
 TEST(SharedLights, TriangleGivesRadianceTimesCosineOverDistanceSquaredFromTheFront) {
   // In the plane y = 1, counter-clockwise seen from below: normal -y (faces down).
   const vec3 a(0.0f, 1.0f, 0.0f), b(1.0f, 1.0f, 0.0f), c(0.0f, 1.0f, 1.0f);
@@ -313,6 +349,24 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Scene::environment adds one record, last, with the radiance as its emission.
+TEST(SharedLights, BuildLightListAppendsTheEnvironment) {
+  Scene scene;
+  PunctualLight point;
+  point.type = PunctualLight::Type::Point;
+  point.intensity = 1;
+  scene.punctualLights = {point};
+  scene.environment = {0.5f, 1.0f, 2.0f};
+  const LightList list = buildLightList(scene);
+  ASSERT_EQ(list.lights.size(), 2u);
+  EXPECT_EQ(list.environmentIndex, 1u);
+  EXPECT_EQ(list.lights[1].type, shared::kLightEnvironment);
+  EXPECT_EQ(list.lights[1].emission, scene.environment);
+  EXPECT_GT(list.power[1], 0.0f);
+  scene.environment = glm::vec3(0.0f);
+  EXPECT_EQ(buildLightList(scene).environmentIndex, shared::kInvalidLight);
+}
+
 TEST(SharedLights, BuildLightListPutsTrianglesFirstWithConsistentPower) {
   Scene scene;
   EmissiveTriangle t0;
@@ -356,6 +410,7 @@ TEST(SharedLights, BuildLightListPutsTrianglesFirstWithConsistentPower) {
 
   const LightList list = buildLightList(scene);
   ASSERT_EQ(list.lights.size(), 5u);
+  EXPECT_EQ(list.environmentIndex, shared::kInvalidLight);
   EXPECT_EQ(list.triangleCount, 2u);
   const uint expectedTypes[5] = {shared::kLightTriangle, shared::kLightTriangle, shared::kLightPoint, shared::kLightSpot,
                                  shared::kLightDirectional};

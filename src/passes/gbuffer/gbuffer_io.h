@@ -20,7 +20,7 @@ RT_CONST uint kGBufferBindingNormal = 2u;    // xyz shading normal (normal-mappe
 RT_CONST uint kGBufferBindingGeoNormal = 3u; // xyz geometric normal (same side as shading normal), w metalness
 RT_CONST uint kGBufferBindingAlbedo = 4u;    // rgb base colour (linear), a coverage alpha
 RT_CONST uint kGBufferBindingMotion = 5u;    // xy previous pixel position - current pixel position (pixels), z hit instance (-1 none), w primitive id
-RT_CONST uint kGBufferBindingEmission = 6u;  // rgb emitted radiance toward the camera, a material index + 1 (0 = no surface)
+RT_CONST uint kGBufferBindingEmission = 6u;  // rgb emitted radiance toward the camera (on a miss: the environment), a material index + 1 (0 = no surface)
 RT_CONST uint kGBufferBindingColor = 7u;     // rgb preview shading (until the lighting pass lands)
 RT_CONST uint kGBufferTargetCount = 7u;
 
@@ -33,9 +33,7 @@ struct FrameConstants {
   vec2 resolution;        // pixels
   vec2 jitter;            // sub-pixel offset of this frame's primary rays, in [-0.5, 0.5)
   uint frameIndex;
-  uint pad0;
-  uint pad1;
-  uint pad2;
+  vec3 environment;       // Scene::environment: the radiance primary rays that miss see
 };
 
 // What the closest-hit shader hands back to the raygen shader (a visibility record).

@@ -45,7 +45,7 @@ struct PathTracingConstants {
   uint seed;              // the user's --seed (hashed into every stream)
   uint samples;           // reference: samples per pixel in this dispatch
   uint totalSamples;      // reference: samples in the running sum after this dispatch
-  uint pad0;
+  uint environmentLight;  // light index of the environment (kInvalidLight: none): BRDF rays that miss see it
 };
 
 RT_END_NAMESPACE

@@ -108,6 +108,7 @@ shared::PathTracingConstants PathTracingResources::baseConstants(uint32_t lobes)
   c.source = lights.powerTable.empty() ? shared::kSourceUniform : shared::kSourcePower;
   c.candidates = 1;
   c.lobes = lobes;
+  c.environmentLight = lights.environmentIndex;
   return c;
 }
 
