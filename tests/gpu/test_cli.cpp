@@ -118,6 +118,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"render --camera 99 --out /tmp/x.png --width 8 --height 8", 2, "--camera"},
                       BadInput{"render --device no-such-gpu --out /tmp/x.png", 2, "no-such-gpu"},
                       BadInput{"render --camera-path /nonexistent/path.json --out /tmp/x.png", 1, "path.json"},
+                      BadInput{"render --environment 1,1 --out /tmp/x.png --width 8 --height 8", 2, "--environment"},
+                      BadInput{"render --environment -1 --out /tmp/x.png --width 8 --height 8", 2, "--environment"},
+                      BadInput{"render --history-weight 1.5 --out /tmp/x.png", 2, "--history-weight"},
+                      BadInput{"render --light-tiles maybe --out /tmp/x.png", 2, "--light-tiles"},
                       BadInput{"compare /nonexistent/a.exr /nonexistent/b.exr", 1, "a.exr"}));
 
 }  // namespace
