@@ -74,6 +74,7 @@ nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const
       {"direct", directSettingsJson(options.direct)},
       {"accumulate", options.accumulate},
       {"history_weight", options.historyWeight},
+      {"environment", {setup.scene.environment.x, setup.scene.environment.y, setup.scene.environment.z}},
       {"mode", enumName(kRenderModes, options.renderMode)},
       {"indirect",
        {{"enabled", options.indirect.enabled},
