@@ -7,10 +7,13 @@
 #include "shared/alias_table.h"
 #include "shared/rng.h"
 
-// Probability that the source distribution picks light `index`.
-float sourceLightPdf(uint index) {
-  return pc.source == kSourcePower ? uAlias.entries[index].pdf : 1.0 / float(pc.lightCount);
+// Probability that source distribution `source` (kSource*) picks light `index`.
+float sourceLightPdfFor(uint source, uint index) {
+  return source == kSourcePower ? uAlias.entries[index].pdf : 1.0 / float(pc.lightCount);
 }
+
+// Probability that this pass's source distribution picks light `index`.
+float sourceLightPdf(uint index) { return sourceLightPdfFor(pc.source, index); }
 
 // One light from the source distribution (two random numbers).
 uint sampleSourceLight(inout Rng rng) {

@@ -171,11 +171,23 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
 // MIS weight of emission found by a BRDF-sampled ray from a vertex whose sampling density for
 // that direction was bsdfPdfValue, arriving at the emitter `lightIndex` at distance dist with
 // cosine cosY on the light: w_bsdf = p_bsdf^2 / (p_bsdf^2 + p_src^2) (see nextEventEstimate).
-// Emitters that next-event estimation cannot choose (no light record) keep weight 1.
-float emissionWeight(uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
+// Emitters that next-event estimation cannot choose (no light record) keep weight 1. `source`
+// is the light-sampling strategy's candidate distribution (kSource*).
+// `boost` multiplies the light density (the direct pass's misLightBoost; 1 for this pass's NEE).
+float emissionWeightFor(uint source, float boost, uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
   if (lightIndex == kNoEmitter || pc.lightCount == 0u) return 1.0;
-  float pSource = areaToSolidAngle(lightPointPdf(uLights.lights[lightIndex], sourceLightPdf(lightIndex)), dist, cosY);
-  return powerHeuristic(bsdfPdfValue, pSource);
+  float pSource = areaToSolidAngle(lightPointPdf(uLights.lights[lightIndex], sourceLightPdfFor(source, lightIndex)),
+                                   dist, cosY);
+  return powerHeuristic(bsdfPdfValue, boost * pSource);
+}
+float emissionWeight(uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
+  return emissionWeightFor(pc.source, 1.0, lightIndex, bsdfPdfValue, dist, cosY);
+}
+
+// The same for a BRDF ray that escaped to the environment (its density is per steradian).
+float environmentWeightFor(uint source, float boost, float bsdfPdfValue) {
+  uint env = pc.environmentLight;
+  return powerHeuristic(bsdfPdfValue, boost * lightPointPdf(uLights.lights[env], sourceLightPdfFor(source, env)));
 }
 
 // The radiance a path starting at vertex x_1 = v (the primary hit) brings back towards
@@ -185,8 +197,13 @@ float emissionWeight(uint lightIndex, float bsdfPdfValue, float dist, float cosY
 // (paths of k reflections) and the emission its BRDF ray hits (also k reflections, MIS'd), so
 // the last vertex x_N still traces its BRDF ray, for emission only.
 // Russian roulette before continuing from x_k, k >= pc.rrStart, on the path throughput.
-vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng) {
+// With pc.directMisSource set (the indirect pass, firstCounted = 2), the emission the first
+// BRDF ray finds (paths of 1 reflection) is returned in `oneReflection`, weighted by the power
+// heuristic against the direct pass's light sampling (shade.rgen applies the complement).
+vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneReflection) {
   vec3 radiance = vec3(0.0);
+  oneReflection = vec3(0.0);
+  bool misDirect = firstCounted == 2u && pc.directMisSource != kInvalidLight;
   vec3 throughput = vec3(1.0);
   for (uint depth = 1u; depth <= pc.maxBounces; ++depth) {
     if (depth >= firstCounted) radiance += clampContribution(throughput * nextEventEstimate(v, rng));
@@ -203,18 +220,24 @@ vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng) {
     throughput *= bs.weight;
     if (!traceBounce(v, bs.wi)) {
       // Escaped: the environment's radiance, MIS-weighted against its next-event estimate.
-      if (depth >= firstCounted && pc.environmentLight != kInvalidLight) {
-        uint env = pc.environmentLight;
-        float w = powerHeuristic(bs.pdf, lightPointPdf(uLights.lights[env], sourceLightPdf(env)));
-        radiance += clampContribution(throughput * uLights.lights[env].emission * w);
+      if (pc.environmentLight != kInvalidLight) {
+        vec3 le = throughput * uLights.lights[pc.environmentLight].emission;
+        if (depth >= firstCounted) radiance += clampContribution(le * environmentWeightFor(pc.source, 1.0, bs.pdf));
+        if (depth == 1u && misDirect) oneReflection = le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf);
       }
       break;
     }
     PrimaryPayload hit = payload;
     SurfaceHit h = reconstructSurface(hit, bs.wi);
-    if (depth >= firstCounted && (h.emission.x > 0.0 || h.emission.y > 0.0 || h.emission.z > 0.0)) {
+    bool emits = h.emission.x > 0.0 || h.emission.y > 0.0 || h.emission.z > 0.0;
+    if (depth >= firstCounted && emits) {
       float w = emissionWeight(emitterLightIndex(hit), bs.pdf, hit.hitT, abs(dot(h.geoNormal, bs.wi)));
       radiance += clampContribution(throughput * h.emission * w);
+    }
+    if (depth == 1u && misDirect && emits) {
+      float w = emissionWeightFor(pc.directMisSource, pc.directMisBoost, emitterLightIndex(hit), bs.pdf, hit.hitT,
+                                  abs(dot(h.geoNormal, bs.wi)));
+      oneReflection = throughput * h.emission * w;
     }
     // The emission just found closes a path of `depth` reflections, the last this loop may count.
     if (depth == pc.maxBounces) break;

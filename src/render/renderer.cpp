@@ -205,10 +205,16 @@ void Renderer::render(const FrameInput& input) {
     accumulation.normalCosTolerance = std::cos(m_settings.denoise.svgf.normalToleranceDegrees * 3.14159265358979f / 180.0f);
   }
   if (m_settings.direct.mode != passes::DirectMode::Preview) {
-    m_direct.record(m_cmd, m_timer, input.frameIndex, m_settings.direct);
+    // With indirect paths, direct lighting combines light sampling (shade) with the first BRDF
+    // ray of the indirect pass by MIS.
+    passes::DirectLightingSettings direct = m_settings.direct;
+    direct.bsdfMis = m_settings.indirect.active();
+    m_direct.record(m_cmd, m_timer, input.frameIndex, direct);
     if (m_settings.indirect.active()) m_timer.begin(m_cmd, "indirect");
     m_indirect.record(m_cmd, input.frameIndex, m_settings.indirect,
-                      m_settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll, m_settings.seed);
+                      m_settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll, m_settings.seed,
+                      direct.bsdfMis ? m_direct.sourceFor(direct) : shared::kInvalidLight,
+                      m_direct.misBoostFor(direct));
     if (m_settings.indirect.active()) m_timer.end(m_cmd);
     const vk::Image* lighting = &m_composite.lightingImage();
     const passes::DenoiseMode denoise = m_settings.denoise.mode;

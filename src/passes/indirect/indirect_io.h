@@ -13,6 +13,7 @@ RT_CONST uint kPathBindingAlias = 1u;    // AliasEntry[] (power distribution; 1 
 RT_CONST uint kPathBindingEmitters = 2u; // uint[]: the emitter lookup below
 RT_CONST uint kPathBindingImage0 = 3u;   // indirect: the composite's lighting image (read, += indirect)
                                          // reference: rgba32f running sum of the samples
+RT_CONST uint kPathBindingImage2 = 5u;   // indirect: the direct-lighting AOV (+= BRDF-sampled 1-reflection paths); reference: unused
 RT_CONST uint kPathBindingImage1 = 4u;   // indirect: rgba32f indirect radiance of this frame (AOV "indirect")
                                          // reference: unused (the mean goes to the G-buffer colour target)
 
@@ -46,6 +47,9 @@ struct PathTracingConstants {
   uint samples;           // reference: samples per pixel in this dispatch
   uint totalSamples;      // reference: samples in the running sum after this dispatch
   uint environmentLight;  // light index of the environment (kInvalidLight: none): BRDF rays that miss see it
+  uint directMisSource;   // indirect: the direct pass's candidate source (kSource*) when it is combined with
+                          // BRDF-sampled 1-reflection paths by MIS (DirectLightingConstants::bsdfMis); else kInvalidLight
+  float directMisBoost;   // indirect: DirectLightingConstants::misLightBoost (the same weights on both sides)
 };
 
 RT_END_NAMESPACE

@@ -78,6 +78,7 @@ vk::DescriptorSet PathTracingResources::makeSet(const std::string& name) const {
                             {shared::kPathBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
                             {shared::kPathBindingImage0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
                             {shared::kPathBindingImage1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
+                            {shared::kPathBindingImage2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
                         },
                         0, name);
   set.writeBuffer(shared::kPathBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_direct.lightBuffer().handle());
@@ -109,6 +110,7 @@ shared::PathTracingConstants PathTracingResources::baseConstants(uint32_t lobes)
   c.candidates = 1;
   c.lobes = lobes;
   c.environmentLight = lights.environmentIndex;
+  c.directMisSource = shared::kInvalidLight;
   return c;
 }
 
@@ -124,13 +126,14 @@ IndirectPass::IndirectPass(const vk::Context& ctx, const render::GpuScene& scene
   m_set = m_resources.makeSet("indirect");
   m_set.writeStorageImage(shared::kPathBindingImage0, lighting.view());
   m_set.writeStorageImage(shared::kPathBindingImage1, m_indirect.view());
+  m_set.writeStorageImage(shared::kPathBindingImage2, direct.directImage().view());
   m_pipeline = m_resources.makePipeline(vk::spirv(kIndirect), gbuffer.setLayout(), m_set.layout(), "indirect");
 }
 
 IndirectPass::~IndirectPass() = default;
 
 void IndirectPass::record(VkCommandBuffer cmd, uint32_t frameIndex, const IndirectSettings& settings, uint32_t lobes,
-                          uint32_t seed) {
+                          uint32_t seed, uint32_t directMisSource, float directMisBoost) {
   if (!settings.active()) {
     if (!m_cleared) {
       const VkClearColorValue black{{0.0f, 0.0f, 0.0f, 1.0f}};
@@ -150,6 +153,8 @@ void IndirectPass::record(VkCommandBuffer cmd, uint32_t frameIndex, const Indire
   c.clampMax = settings.clamp;
   c.frameIndex = frameIndex;
   c.seed = seed;
+  c.directMisSource = directMisSource;
+  c.directMisBoost = directMisBoost;
   m_pipeline->trace(cmd, {m_scene.set(), m_gbuffer.currentSet(), m_set.set()}, &c, sizeof(c), m_gbuffer.width(),
                     m_gbuffer.height());
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_ACCESS_SHADER_WRITE_BIT,

@@ -58,8 +58,11 @@ class IndirectPass {
 
   // Traces the paths and adds them into the lighting image; with !settings.active() only clears
   // the indirect image (once). `lobes`: kLobe* (the direct pass's --lambert applies here too).
+  // `directMisSource`: the direct pass's candidate source (kSource*) when it weights its light
+  // samples for MIS (DirectLightingSettings::bsdfMis); the first bounce then adds the BRDF half
+  // of the direct lighting. kInvalidLight: it does not.
   void record(VkCommandBuffer cmd, uint32_t frameIndex, const IndirectSettings& settings, uint32_t lobes,
-              uint32_t seed = 0);
+              uint32_t seed = 0, uint32_t directMisSource = shared::kInvalidLight, float directMisBoost = 1.0f);
 
   const vk::Image& indirectImage() const { return m_indirect; }
 

@@ -21,6 +21,7 @@ ReferencePass::ReferencePass(const vk::Context& ctx, const render::GpuScene& sce
   m_set = m_resources.makeSet("reference");
   m_set.writeStorageImage(shared::kPathBindingImage0, m_sum.view());
   m_set.writeStorageImage(shared::kPathBindingImage1, m_sum.view());  // unused by the shader; bound for validity
+  m_set.writeStorageImage(shared::kPathBindingImage2, m_sum.view());  // likewise
   m_pipeline = m_resources.makePipeline(vk::spirv(kReference), gbuffer.setLayout(), m_set.layout(), "reference");
   m_sceneSet = scene.set();
 }

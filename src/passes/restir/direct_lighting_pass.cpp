@@ -114,6 +114,13 @@ DirectLightingPass::DirectLightingPass(const vk::Context& ctx, const render::Gpu
 
 DirectLightingPass::~DirectLightingPass() = default;
 
+float DirectLightingPass::misLightBoost(const shared::DirectLightingConstants& c, const DirectLightingSettings& s) {
+  float boost = float(c.candidates);
+  if (s.spatial()) boost *= 1.0f + float(s.spatialNeighbors * std::max(1u, s.spatialIterations));
+  if (s.temporal()) boost *= 1.0f + s.temporalCap;
+  return boost;
+}
+
 shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameIndex,
                                                               const DirectLightingSettings& s) const {
   shared::DirectLightingConstants c{};
@@ -143,6 +150,8 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
   c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kMaxSpatialNeighbors);
   c.spatialRadius = s.spatialRadius;
   c.lobes = s.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll;
+  c.bsdfMis = s.bsdfMis ? 1u : 0u;
+  c.misLightBoost = misLightBoost(c, s);
   c.frameIndex = frameIndex;
   return c;
 }

@@ -39,6 +39,9 @@ struct DirectLightingSettings {
   uint32_t spatialIterations = 1;
   bool spatialFeedback = false;             // feed the spatial output into next frame's history
   bool lambertOnly = false;                 // diffuse lobe only, in target and shading
+  // Set by the renderer when the indirect pass runs: shade weights its light samples by the
+  // power heuristic and the indirect pass's first BRDF ray adds the other half (shade.rgen).
+  bool bsdfMis = false;
   LightTiles lightTiles = LightTiles::Auto;  // presample candidates into light tiles (restir_io.h)
   uint32_t lightTileCount = 128;            // tiles per frame
   uint32_t lightTileSize = 1024;            // lights per tile
@@ -73,6 +76,15 @@ class DirectLightingPass {
 
   const vk::Image& debugImage() const { return m_debug; }    // see kLightBindingDebug
   const vk::Image& directImage() const { return m_direct; }  // see kLightBindingDirect
+  // The candidate source distribution (kSource*) these settings use.
+  uint32_t sourceFor(const DirectLightingSettings& s) const { return constants(0, s).source; }
+  float misBoostFor(const DirectLightingSettings& s) const { return constants(0, s).misLightBoost; }
+  // The factor on the source density in the MIS weights of shade.rgen: how many candidates a
+  // final sample stands for (M initial candidates, x (1 + k x iterations) with spatial reuse,
+  // x (1 + temporal cap) with temporal reuse). RIS and reuse make the sample's density far
+  // better than the source's, so the source pdf alone would hand diffuse surfaces to the noisy
+  // BRDF rays; any deterministic weights that sum to one keep the estimate unbiased.
+  static float misLightBoost(const shared::DirectLightingConstants& c, const DirectLightingSettings& s);
   const scene::LightList& lights() const { return m_lights; }
   // The light and power alias-table buffers (kLightBindingLights / kLightBindingAlias), shared
   // with the path-tracing passes.

@@ -8,6 +8,7 @@
 #include "shared/alias_table.h"
 #include "shared/shadow_ray.h"
 #include "shared/brdf.h"
+#include "shared/bsdf_sampling.h"
 #include "shared/reservoir.h"
 #include "shared/rng.h"
 #include "glsl/scene_access.glsl"

@@ -76,7 +76,10 @@ struct DirectLightingConstants {
   uint passSeed;            // distinguishes stages and spatial iterations
   uint lightTileCount;      // 0 = no presampling: candidates come straight from the source
   uint lightTileSize;       // entries per tile
-  uint pad0;
+  uint bsdfMis;             // shade: 1 = the indirect pass adds the BRDF-sampled 1-reflection paths, so the
+                            // light sample is weighted by the power heuristic against them
+  float misLightBoost;      // shade: the light density in that heuristic is the source pdf x this (the
+                            // candidates a sample stands for; DirectLightingPass::misLightBoost)
 };
 
 RT_END_NAMESPACE
