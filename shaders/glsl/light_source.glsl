@@ -1,10 +1,15 @@
 // GLSL only: the source distribution of light candidates (uniform or power-proportional through
-// the alias table), for every pass that draws lights. The includer declares the alias buffer as
-// `uAlias` (entries[], shared/alias_table.h) and push constants `pc` with `source`
-// (kSourceUniform / kSourcePower, restir_io.h) and `lightCount`.
+// the alias table) and the evaluation of a light sample at a surface, for every pass that
+// draws lights (ReSTIR's and the path tracers'). The includer declares the alias buffer as
+// `uAlias` (entries[], shared/alias_table.h), push constants `pc` with `source`
+// (kSourceUniform / kSourcePower, restir_io.h), `lightCount` and `lobes` (kLobe*), and includes
+// glsl/scene_access.glsl first (sampleTexture).
 #ifndef RESTIR_LIGHT_SOURCE_GLSL
 #define RESTIR_LIGHT_SOURCE_GLSL
 #include "shared/alias_table.h"
+#include "shared/brdf.h"
+#include "shared/bsdf_sampling.h"
+#include "shared/lights.h"
 #include "shared/rng.h"
 
 // Probability that source distribution `source` (kSource*) picks light `index`.
@@ -21,6 +26,57 @@ uint sampleSourceLight(inout Rng rng) {
   float u1 = rngNext(rng);
   uint bucket = aliasBucket(u0, pc.lightCount);
   return pc.source == kSourcePower ? aliasResolve(bucket, uAlias.entries[bucket], u1) : bucket;
+}
+
+// Solid-angle density with which source distribution `source` produces a point of light
+// `index` (record l) seen at distance dist with |cos| lightCosine at the light: the area density
+// converted for triangles, the environment's own (per steradian), 0 for the delta lights. The
+// light-sampling side and the BRDF-hit side of every MIS weight use it.
+float sourceSolidAnglePdf(uint source, uint index, LightRecord l, float dist, float lightCosine) {
+  float p = lightPointPdf(l, sourceLightPdfFor(source, index));
+  if (l.type == kLightTriangle) return areaToSolidAngle(p, dist, lightCosine);
+  return lightIsDelta(l) ? 0.0 : p;
+}
+
+struct LightEval {
+  vec3 contribution;  // BRDF x cos x incident: the reflected radiance if visible, before any weight
+  vec3 wi;            // unit direction to the light
+  float dist;         // distance to the light point
+  float targetPdf;    // pHat = luminance(contribution)
+  float lightCosine;  // |cos| at the light point (triangles; 1 for the other lights)
+};
+
+// No contribution (no surface, no light).
+LightEval noLightEval() {
+  LightEval e;
+  e.contribution = vec3(0.0);
+  e.wi = vec3(0.0, 0.0, 1.0);
+  e.dist = 0.0;
+  e.targetPdf = 0.0;
+  e.lightCosine = 1.0;
+  return e;
+}
+
+// The unshadowed contribution of light sample (record l, uv) at a surface point (position,
+// geometric normal, shading, direction to the viewer), with the BRDF lobes pc.lobes.
+LightEval evaluateLightAt(vec3 position, vec3 geoNormal, ShadingSurface shading, vec3 viewDir, LightRecord l,
+                          vec2 uv) {
+  LightEval e = noLightEval();
+  LightPoint lp = lightPointFromRandom(l, uv);
+  vec3 emission = l.emission;
+  if (l.type == kLightTriangle && l.emissiveTexture >= 0) emission *= sampleTexture(l.emissiveTexture, lp.texcoord).xyz;
+  vec3 incident = lightIncident(l, lp, emission, position, e.wi, e.dist);
+  if (l.type == kLightTriangle) e.lightCosine = abs(dot(lp.normal, e.wi));
+  float cosX = dot(shading.normal, e.wi);
+  // Light below the geometric surface cannot arrive, whatever the shading normal says.
+  if (cosX <= 0.0 || dot(geoNormal, e.wi) <= 0.0) return e;
+  e.contribution = evalBrdf(shading, viewDir, e.wi, pc.lobes) * cosX * incident;
+  e.targetPdf = luminance(e.contribution);
+  if (!isFiniteFloat(e.targetPdf) || e.targetPdf < 0.0) {
+    e.contribution = vec3(0.0);
+    e.targetPdf = 0.0;
+  }
+  return e;
 }
 
 #endif

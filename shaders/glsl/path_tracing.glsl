@@ -79,43 +79,9 @@ bool traceBounce(PathVertex v, vec3 wi) {
   return payload.hitT >= 0.0;
 }
 
-struct LightSampleEval {
-  vec3 contribution;  // BRDF x cos x incident (unshadowed), before any weight
-  vec3 wi;
-  float dist;
-  float targetPdf;    // pHat = luminance(contribution)
-  float sourcePdf;    // solid-angle density of the source distribution at this point (0 for deltas)
-  bool isDelta;       // point, spot, directional: reachable by next-event estimation only
-};
-
-LightSampleEval evaluateLightSample(PathVertex v, uint lightIndex, vec2 uv) {
-  LightSampleEval e;
-  e.contribution = vec3(0.0);
-  e.wi = vec3(0.0, 0.0, 1.0);
-  e.dist = 0.0;
-  e.targetPdf = 0.0;
-  e.sourcePdf = 0.0;
-  LightRecord l = uLights.lights[lightIndex];
-  e.isDelta = lightIsDelta(l);
-  LightPoint lp = lightPointFromRandom(l, uv);
-  vec3 emission = l.emission;
-  if (l.type == kLightTriangle && l.emissiveTexture >= 0) emission *= sampleTexture(l.emissiveTexture, lp.texcoord).xyz;
-  vec3 incident = lightIncident(l, lp, emission, v.position, e.wi, e.dist);
-  float cosX = dot(v.shading.normal, e.wi);
-  if (cosX <= 0.0 || dot(v.geoNormal, e.wi) <= 0.0) return e;
-  e.contribution = evalBrdf(v.shading, v.viewDir, e.wi, pc.lobes) * cosX * incident;
-  e.targetPdf = luminance(e.contribution);
-  if (!isFiniteFloat(e.targetPdf) || e.targetPdf < 0.0) {
-    e.contribution = vec3(0.0);
-    e.targetPdf = 0.0;
-  }
-  if (l.type == kLightEnvironment) {
-    e.sourcePdf = lightPointPdf(l, sourceLightPdf(lightIndex));  // already per steradian
-  } else if (!e.isDelta) {
-    float cosY = abs(dot(lp.normal, e.wi));
-    e.sourcePdf = areaToSolidAngle(lightPointPdf(l, sourceLightPdf(lightIndex)), e.dist, cosY);
-  }
-  return e;
+// The light sample (light, uv) at path vertex v (evaluateLightAt, glsl/light_source.glsl).
+LightEval evaluateLightSample(PathVertex v, uint lightIndex, vec2 uv) {
+  return evaluateLightAt(v.position, v.geoNormal, v.shading, v.viewDir, uLights.lights[lightIndex], uv);
 }
 
 vec3 clampContribution(vec3 c) {
@@ -149,7 +115,7 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
     uint light = sampleSourceLight(rng);
     vec2 uv = vec2(rngNext(rng), rngNext(rng));
     float u = rngNext(rng);
-    LightSampleEval e = evaluateLightSample(v, light, uv);
+    LightEval e = evaluateLightSample(v, light, uv);
     float p = lightPointPdf(uLights.lights[light], sourceLightPdf(light));
     float w = p > 0.0 ? e.targetPdf * invM / p : 0.0;  // w_i = (1/M) pHat(x_i) / p(x_i), area measure
     wSum += w;
@@ -160,11 +126,15 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
     }
   }
   if (chosen == kNoEmitter || !(chosenTarget > 0.0)) return vec3(0.0);
-  LightSampleEval e = evaluateLightSample(v, chosen, chosenUv);
+  LightEval e = evaluateLightSample(v, chosen, chosenUv);
   if (!traceShadow(v, e.wi, e.dist)) return vec3(0.0);
   float W = wSum / chosenTarget;
   float misWeight = 1.0;
-  if (!e.isDelta) misWeight = powerHeuristic(e.sourcePdf, bsdfPdf(v.shading, v.viewDir, e.wi, pc.lobes));
+  LightRecord l = uLights.lights[chosen];
+  if (!lightIsDelta(l)) {
+    float pSource = sourceSolidAnglePdf(pc.source, chosen, l, e.dist, e.lightCosine);
+    misWeight = powerHeuristic(pSource, bsdfPdf(v.shading, v.viewDir, e.wi, pc.lobes));
+  }
   return e.contribution * (W * misWeight);
 }
 
@@ -176,8 +146,7 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
 // `boost` multiplies the light density (the direct pass's misLightBoost; 1 for this pass's NEE).
 float emissionWeightFor(uint source, float boost, uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
   if (lightIndex == kNoEmitter || pc.lightCount == 0u) return 1.0;
-  float pSource = areaToSolidAngle(lightPointPdf(uLights.lights[lightIndex], sourceLightPdfFor(source, lightIndex)),
-                                   dist, cosY);
+  float pSource = sourceSolidAnglePdf(source, lightIndex, uLights.lights[lightIndex], dist, cosY);
   return powerHeuristic(bsdfPdfValue, boost * pSource);
 }
 float emissionWeight(uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
@@ -187,7 +156,7 @@ float emissionWeight(uint lightIndex, float bsdfPdfValue, float dist, float cosY
 // The same for a BRDF ray that escaped to the environment (its density is per steradian).
 float environmentWeightFor(uint source, float boost, float bsdfPdfValue) {
   uint env = pc.environmentLight;
-  return powerHeuristic(bsdfPdfValue, boost * lightPointPdf(uLights.lights[env], sourceLightPdfFor(source, env)));
+  return powerHeuristic(bsdfPdfValue, boost * sourceSolidAnglePdf(source, env, uLights.lights[env], 0.0, 1.0));
 }
 
 // The radiance a path starting at vertex x_1 = v (the primary hit) brings back towards

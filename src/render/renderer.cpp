@@ -210,11 +210,11 @@ void Renderer::render(const FrameInput& input) {
     passes::DirectLightingSettings direct = m_settings.direct;
     direct.bsdfMis = m_settings.indirect.active();
     m_direct.record(m_cmd, m_timer, input.frameIndex, direct);
+    const shared::DirectLightingConstants directConstants = m_direct.constantsFor(direct);
     if (m_settings.indirect.active()) m_timer.begin(m_cmd, "indirect");
     m_indirect.record(m_cmd, input.frameIndex, m_settings.indirect,
                       m_settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll, m_settings.seed,
-                      direct.bsdfMis ? m_direct.sourceFor(direct) : shared::kInvalidLight,
-                      m_direct.misBoostFor(direct));
+                      direct.bsdfMis ? directConstants.source : shared::kInvalidLight, directConstants.misLightBoost);
     if (m_settings.indirect.active()) m_timer.end(m_cmd);
     const vk::Image* lighting = &m_composite.lightingImage();
     const passes::DenoiseMode denoise = m_settings.denoise.mode;

@@ -76,9 +76,8 @@ class DirectLightingPass {
 
   const vk::Image& debugImage() const { return m_debug; }    // see kLightBindingDebug
   const vk::Image& directImage() const { return m_direct; }  // see kLightBindingDirect
-  // The candidate source distribution (kSource*) these settings use.
-  uint32_t sourceFor(const DirectLightingSettings& s) const { return constants(0, s).source; }
-  float misBoostFor(const DirectLightingSettings& s) const { return constants(0, s).misLightBoost; }
+  // The push constants these settings give (source distribution, MIS boost, ...; frame 0).
+  shared::DirectLightingConstants constantsFor(const DirectLightingSettings& s) const { return constants(0, s); }
   // The factor on the source density in the MIS weights of shade.rgen: how many candidates a
   // final sample stands for (M initial candidates, x (1 + k x iterations) with spatial reuse,
   // x (1 + temporal cap) with temporal reuse). RIS and reuse make the sample's density far

@@ -86,49 +86,18 @@ bool similarSurface(GSurface a, float expectedDepth, GSurface b) {
 
 // ---- Lights -----------------------------------------------------------------------------------
 
-// sourceLightPdf, sampleSourceLight: the candidate source distribution.
+// sourceLightPdf, sampleSourceLight, evaluateLightAt: the candidate source distribution and
+// the evaluation of a light sample.
 #include "glsl/light_source.glsl"
-
-struct LightEval {
-  vec3 contribution;  // BRDF x cos x incident: the reflected radiance if visible, before W
-  vec3 wi;            // unit direction to the light
-  float dist;         // distance to the light point
-  float targetPdf;    // pHat = luminance(contribution)
-};
 
 // pHat_s(y) for the light sample (record l, uv) at surface s: the unshadowed contribution.
 LightEval evaluateLightRecord(GSurface s, LightRecord l, vec2 uv) {
-  LightEval e;
-  e.contribution = vec3(0.0);
-  e.wi = vec3(0.0, 0.0, 1.0);
-  e.dist = 0.0;
-  e.targetPdf = 0.0;
-  if (!surfaceValid(s)) return e;
-  LightPoint lp = lightPointFromRandom(l, uv);
-  vec3 emission = l.emission;
-  if (l.type == kLightTriangle && l.emissiveTexture >= 0) emission *= sampleTexture(l.emissiveTexture, lp.texcoord).xyz;
-  vec3 incident = lightIncident(l, lp, emission, s.position, e.wi, e.dist);
-  float cosX = dot(s.shading.normal, e.wi);
-  // Light below the geometric surface cannot arrive, whatever the shading normal says.
-  if (cosX <= 0.0 || dot(s.geoNormal, e.wi) <= 0.0) return e;
-  e.contribution = evalBrdf(s.shading, s.viewDir, e.wi, pc.lobes) * cosX * incident;
-  e.targetPdf = luminance(e.contribution);
-  if (!isFiniteFloat(e.targetPdf) || e.targetPdf < 0.0) {
-    e.contribution = vec3(0.0);
-    e.targetPdf = 0.0;
-  }
-  return e;
+  if (!surfaceValid(s)) return noLightEval();
+  return evaluateLightAt(s.position, s.geoNormal, s.shading, s.viewDir, l, uv);
 }
 
 LightEval evaluateLight(GSurface s, uint lightIndex, vec2 uv) {
-  if (lightIndex >= pc.lightCount) {
-    LightEval e;
-    e.contribution = vec3(0.0);
-    e.wi = vec3(0.0, 0.0, 1.0);
-    e.dist = 0.0;
-    e.targetPdf = 0.0;
-    return e;
-  }
+  if (lightIndex >= pc.lightCount) return noLightEval();
   return evaluateLightRecord(s, uLights.lights[lightIndex], uv);
 }
 
