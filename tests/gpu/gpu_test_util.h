@@ -116,6 +116,22 @@ inline bool intersectPlane(glm::dvec3 o, glm::dvec3 dir, glm::dvec3 n, double d,
   return true;
 }
 
+// ---- Image statistics ---------------------------------------------------------------------
+
+inline double rgbMean(const float* p) { return (double(p[0]) + p[1] + p[2]) / 3.0; }
+
+// Mean over pixels of the RGB mean.
+inline double imageMean(const ImageF& img) {
+  double sum = 0.0;
+  for (uint32_t y = 0; y < img.height; ++y)
+    for (uint32_t x = 0; x < img.width; ++x) sum += rgbMean(img.at(x, y));
+  return sum / (double(img.width) * img.height);
+}
+
+inline bool allFinite(const ImageF& img) {
+  return std::all_of(img.rgba.begin(), img.rgba.end(), [](float v) { return std::isfinite(v); });
+}
+
 // ---- Disocclusion (Denoise.SvgfDoesNotGhostBehindMovingQuad, Accumulation.NoGhostBehindMovingQuad)
 
 // A green quad moving across a white plane at 0.12 units per frame, lit by one point light at

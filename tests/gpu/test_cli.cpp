@@ -8,27 +8,16 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include "common/run_command.h"
 #include "common/test_paths.h"
 #include "core/image.h"
 
 namespace restir::test {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr
-};
 
 RunResult run(const std::string& args, const std::string& environment = "") {
-  const std::string command = environment + " " + std::string(RESTIR_BINARY) + " " + args + " 2>&1";
-  RunResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), int(buffer.size()), pipe)) result.output += buffer.data();
-  int status = pclose(pipe);
-  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return runCommand(environment + " " + std::string(RESTIR_BINARY) + " " + args);
 }
 
 std::filesystem::path tempDir() {
@@ -37,11 +26,6 @@ std::filesystem::path tempDir() {
   return dir;
 }
 
-int lineCount(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
 
 TEST(Cli, RendersDefaultSceneToPngAndExr) {
   auto dir = tempDir();

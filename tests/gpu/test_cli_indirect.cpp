@@ -10,28 +10,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "common/run_command.h"
 #include "core/image.h"
 #include "core/metrics.h"
 
 namespace restir::test {
 namespace {
 
-struct RunResult {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr
-};
 
-RunResult run(const std::string& args) {
-  const std::string command = std::string(RESTIR_BINARY) + " " + args + " 2>&1";
-  RunResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), int(buffer.size()), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+RunResult run(const std::string& args) { return runCommand(std::string(RESTIR_BINARY) + " " + args); }
 
 std::filesystem::path tempDir() {
   auto dir = std::filesystem::temp_directory_path() / ("restir_cli_indirect_" + std::to_string(::getpid()));

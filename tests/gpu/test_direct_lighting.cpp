@@ -96,18 +96,7 @@ void renderStill(const scene::Scene& s, const scene::Camera& cam, const render::
   }
 }
 
-bool allFinite(const ImageF& img) {
-  return std::all_of(img.rgba.begin(), img.rgba.end(), [](float v) { return std::isfinite(v); });
-}
 
-double rgbMean(const float* p) { return (double(p[0]) + p[1] + p[2]) / 3.0; }
-
-double imageMean(const ImageF& img) {
-  double sum = 0.0;
-  for (uint32_t y = 0; y < img.height; ++y)
-    for (uint32_t x = 0; x < img.width; ++x) sum += rgbMean(img.at(x, y));
-  return sum / (double(img.width) * img.height);
-}
 
 // Per-pixel, per-channel running sums of x and x^2 (double) over frames or batches.
 struct PixelStats {

@@ -9,24 +9,18 @@
 #include <string>
 #include <vector>
 
+#include "common/test_stats.h"
 #include "scene/light_list.h"
 #include "shared/alias_table.h"
 
 namespace restir::scene {
 namespace {
 
+using restir::test::chiSquaredCritical1e4;
+
 using shared::AliasEntry;
 
 float uniform01(std::mt19937& gen) { return float(gen() >> 8) * (1.0f / 16777216.0f); }
-
-// Upper-tail chi-squared critical value at p = 1e-4 (Wilson-Hilferty with z = 3.7190; within
-// +1.1 of the exact value for k >= 1 and always above it, e.g. k = 49: 94.77 vs 94.60).
-double chiSquaredCritical1e4(int k) {
-  const double z = 3.7190;
-  const double c = 2.0 / (9.0 * k);
-  const double t = 1.0 - c + z * std::sqrt(c);
-  return k * t * t * t;
-}
 
 struct Case {
   std::string name;

@@ -10,21 +10,15 @@
 #include <random>
 #include <vector>
 
+#include "common/test_stats.h"
 #include "shared/bsdf_sampling.h"
 
 namespace restir::shared {
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
+using restir::test::chiSquaredCritical1e4;
 
-// Upper-tail chi-squared critical value at p = 1e-4 (Wilson-Hilferty, z = 3.7190), as in
-// test_shared_rng_sampling.cpp.
-double chiSquaredCritical1e4(int k) {
-  const double z = 3.7190;
-  const double c = 2.0 / (9.0 * k);
-  const double t = 1.0 - c + z * std::sqrt(c);
-  return k * t * t * t;
-}
+constexpr double kPiD = 3.14159265358979323846;
 
 ShadingSurface surface(vec3 baseColor, float roughness, float metalness) {
   ShadingSurface s;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/test_stats.h"
 #include "scene/light_list.h"
 #include "shared/lights.h"
 #include "shared/rng.h"
@@ -14,16 +15,9 @@
 namespace restir::shared {
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
+using restir::test::chiSquaredCritical1e4;
 
-// Upper-tail chi-squared critical value at p = 1e-4 (Wilson-Hilferty, z = 3.7190; slightly
-// above the exact value: k = 15 gives 44.59 against 44.26).
-double chiSquaredCritical1e4(int k) {
-  const double z = 3.7190;
-  const double c = 2.0 / (9.0 * k);
-  const double t = 1.0 - c + z * std::sqrt(c);
-  return k * t * t * t;
-}
+constexpr double kPiD = 3.14159265358979323846;
 
 void expectVecNear(vec3 a, vec3 b, float relTol, const char* what) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], relTol * std::max(std::abs(b[c]), 1e-30f) + 1e-30f) << what << " [" << c << "]";

@@ -13,24 +13,16 @@
 #include <random>
 #include <vector>
 
+#include "common/test_stats.h"
 #include "shared/reservoir.h"
 
 namespace restir::shared {
 namespace {
 
+using restir::test::chiSquaredCritical1e4;
+
 // Uniform float in [0,1) on the 24-bit grid (std::uniform_real_distribution<float> may return 1).
 float uniform01(std::mt19937& gen) { return float(gen() >> 8) * (1.0f / 16777216.0f); }
-
-// Upper-tail critical value of chi-squared with k degrees of freedom at p = 1e-4
-// (Wilson-Hilferty: k (1 - 2/(9k) + z sqrt(2/(9k)))^3 with z = 3.7190, the standard normal
-// quantile at 1 - 1e-4). For k = 19 it gives 51.08 against the exact 50.80 (k = 6: 28.38 vs
-// 27.86, k = 63: 113.65 vs 113.51): a little conservative, a true p of about 7e-5.
-double chiSquaredCritical1e4(int k) {
-  const double z = 3.7190;
-  const double c = 2.0 / (9.0 * k);
-  const double t = 1.0 - c + z * std::sqrt(c);
-  return k * t * t * t;
-}
 
 // Running mean and sample variance (Welford).
 struct MeanVar {

@@ -8,20 +8,14 @@
 #include <random>
 #include <vector>
 
+#include "common/test_stats.h"
 #include "shared/rng.h"
 #include "shared/sampling.h"
 
 namespace restir::shared {
 namespace {
 
-// Upper-tail chi-squared critical value at p = 1e-4 (Wilson-Hilferty, z = 3.7190; slightly
-// above the exact value: k = 63 gives 113.65 against 113.51, k = 15: 44.59 against 44.26).
-double chiSquaredCritical1e4(int k) {
-  const double z = 3.7190;
-  const double c = 2.0 / (9.0 * k);
-  const double t = 1.0 - c + z * std::sqrt(c);
-  return k * t * t * t;
-}
+using restir::test::chiSquaredCritical1e4;
 
 // Pearson correlation of two equally long sequences.
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {

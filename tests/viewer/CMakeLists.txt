@@ -3,6 +3,7 @@
 add_executable(restir_viewer_tests test_viewer.cpp)
 target_link_libraries(restir_viewer_tests PRIVATE restir_core GTest::gtest GTest::gtest_main)
 target_compile_options(restir_viewer_tests PRIVATE ${RESTIR_WARNINGS})
+target_include_directories(restir_viewer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(restir_viewer_tests PRIVATE
   RESTIR_BINARY="$<TARGET_FILE:restir>"
   RESTIR_HEADLESS_BINARY="$<TARGET_FILE:restir-headless>")

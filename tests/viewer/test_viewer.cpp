@@ -21,6 +21,7 @@
 #include <stb_image.h>
 
 #include "app/viewer/panel_layout.h"
+#include "common/run_command.h"
 #include "core/image.h"
 #include "shared/tonemap.h"
 
@@ -31,23 +32,8 @@ namespace fs = std::filesystem;
 
 constexpr uint32_t kWidth = 160, kHeight = 120;
 
-struct RunResult {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr
-};
 
-RunResult runCommand(const std::string& command) {
-  RunResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), int(buffer.size()), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
 
-int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 fs::path tempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -1,0 +1,19 @@
+// Statistics shared by the CPU tests.
+#pragma once
+
+#include <cmath>
+
+namespace restir::test {
+
+// Upper-tail chi-squared critical value for k degrees of freedom at p = 1e-4, by the
+// Wilson-Hilferty approximation k (1 - 2/(9k) + z sqrt(2/(9k)))^3 with z = 3.7190 (the standard
+// normal quantile at 1 - 1e-4). Slightly above the exact value: k = 15 gives 44.59 against
+// 44.26, k = 19 51.08 against 50.80, k = 49 94.77 against 94.60, k = 63 113.65 against 113.51.
+inline double chiSquaredCritical1e4(int k) {
+  const double z = 3.7190;
+  const double c = 2.0 / (9.0 * k);
+  const double t = 1.0 - c + z * std::sqrt(c);
+  return k * t * t * t;
+}
+
+}  // namespace restir::test
