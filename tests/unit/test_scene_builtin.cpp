@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 
 #include "core/error.h"
 #include "scene/geometry.h"
@@ -109,16 +108,17 @@ TEST(SceneBuiltin, ManyLightsHasExactlyNEmissiveTriangles) {
   expectWindingMatchesNormals(scene);
 }
 
-TEST(SceneBuiltin, ManyLightsScalesToThePapersLargestSceneQuickly) {
-  // 3.4 million emissive triangles, as in the ReSTIR paper's largest scene.
+TEST(SceneBuiltin, ManyLightsBuildsThePapersLargestScene) {
+  // 3.4 million emissive triangles, as in the ReSTIR paper's largest scene. How long it takes
+  // is measured by bench/cpu_bench.cpp (docs/performance.md), not asserted here.
   LoadOptions options;
   options.builtinLights = 3400000;
-  const auto start = std::chrono::steady_clock::now();
   const Scene scene = loadScene("builtin:many-lights", options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(scene.emissiveTriangles.size(), 3400000u);
-  EXPECT_LT(seconds, 30.0) << "builtin:many-lights with 3.4M lights took " << seconds << " s";
-  RecordProperty("seconds", std::to_string(seconds));
+  ASSERT_EQ(scene.emissiveTriangles.size(), 3400000u);
+  size_t degenerate = 0;
+  for (const EmissiveTriangle& triangle : scene.emissiveTriangles) degenerate += triangle.area() > 0.0f ? 0 : 1;
+  EXPECT_EQ(degenerate, 0u);
+  EXPECT_TRUE(scene.bounds().valid());
 }
 
 TEST(SceneBuiltin, PlaneMatchesItsDocumentedGeometry) {
