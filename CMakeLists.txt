@@ -65,24 +65,29 @@ target_compile_options(restir_core PRIVATE ${RESTIR_WARNINGS})
 target_compile_definitions(restir_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 target_link_libraries(restir_core PUBLIC restir_third_party)
 
-# restir_lib: the Vulkan renderer (vk/, render/, passes/) with its embedded SPIR-V.
+# restir_lib: the Vulkan renderer (vk/, render/, passes/, frame/) with its embedded SPIR-V.
 file(GLOB_RECURSE RESTIR_GPU_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/vk/*.cpp ${CMAKE_SOURCE_DIR}/src/render/*.cpp
-  ${CMAKE_SOURCE_DIR}/src/passes/*.cpp)
+  ${CMAKE_SOURCE_DIR}/src/passes/*.cpp ${CMAKE_SOURCE_DIR}/src/frame/*.cpp)
 add_library(restir_lib STATIC ${RESTIR_GPU_SOURCES})
 add_dependencies(restir_lib restir_shaders)
 target_include_directories(restir_lib PUBLIC ${RESTIR_SPV_DIR})
 target_compile_options(restir_lib PRIVATE ${RESTIR_WARNINGS})
 target_link_libraries(restir_lib PUBLIC restir_core Vulkan::Vulkan)
 
+# restir_app: the front ends' shared code (command line from the settings declarations, scene
+# setup, render/bench/compare commands); the tests link it to check the command line.
+file(GLOB RESTIR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+list(REMOVE_ITEM RESTIR_APP_SOURCES ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
+add_library(restir_app STATIC ${RESTIR_APP_SOURCES})
+target_compile_options(restir_app PRIVATE ${RESTIR_WARNINGS})
+target_link_libraries(restir_app PUBLIC restir_lib)
+
 # Static libstdc++/libgcc and static zlib: the binary needs only libc and libvulkan at run time,
 # so it can be carried to a machine without Debian's packages (the device machine).
 add_executable(restir src/app/main.cpp)
-file(GLOB RESTIR_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
-list(REMOVE_ITEM RESTIR_APP_SOURCES ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
-target_sources(restir PRIVATE ${RESTIR_APP_SOURCES})
 target_compile_options(restir PRIVATE ${RESTIR_WARNINGS})
-target_link_libraries(restir PRIVATE restir_lib)
+target_link_libraries(restir PRIVATE restir_app)
 target_link_options(restir PRIVATE -static-libstdc++ -static-libgcc)
 
 # ---- Viewer (`restir view`): GLFW + Dear ImGui on a Vulkan swapchain -----------------------------
@@ -123,14 +128,14 @@ file(GLOB RESTIR_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/vi
 add_library(restir_viewer STATIC ${RESTIR_VIEWER_SOURCES})
 add_dependencies(restir_viewer restir_viewer_shaders)
 target_compile_options(restir_viewer PRIVATE ${RESTIR_WARNINGS})
-target_link_libraries(restir_viewer PUBLIC restir_lib restir_imgui_backends)
+target_link_libraries(restir_viewer PUBLIC restir_app restir_imgui_backends)
 target_link_libraries(restir PRIVATE restir_viewer)
 target_compile_definitions(restir PRIVATE RESTIR_HAVE_VIEWER=1)
 
-add_executable(restir-headless src/app/main.cpp ${RESTIR_APP_SOURCES})
+add_executable(restir-headless src/app/main.cpp)
 target_compile_options(restir-headless PRIVATE ${RESTIR_WARNINGS})
 target_compile_definitions(restir-headless PRIVATE RESTIR_HAVE_VIEWER=0)
-target_link_libraries(restir-headless PRIVATE restir_lib)
+target_link_libraries(restir-headless PRIVATE restir_app)
 target_link_options(restir-headless PRIVATE -static-libstdc++ -static-libgcc)
 
 if(RESTIR_BUILD_TESTS)

@@ -1,5 +1,5 @@
 // GLSL-only path tracing shared by the indirect pass (src/passes/indirect/indirect.rgen) and the
-// reference pass (src/passes/reference/reference.rgen): set 2 buffers, light selection, next-event
+// reference pass (src/passes/reference/reference.rgen): light selection, next-event
 // estimation by RIS, emitter lookup for MIS, and the iterative bounce loop. Raygen shaders only
 // (it traces). The maths is in shared/bsdf_sampling.h, brdf.h and lights.h.
 #ifndef RESTIR_PATH_TRACING_GLSL
@@ -11,18 +11,15 @@
 #include "shared/lights.h"
 #include "shared/rng.h"
 #include "shared/shadow_ray.h"
+#include "glsl/gbuffer_access.glsl"
 #include "glsl/scene_access.glsl"
 #include "passes/indirect/indirect_io.h"
 #include "passes/restir/restir_io.h"
 
-layout(set = 2, binding = kPathBindingLights, scalar) readonly buffer PathLightBuffer { LightRecord lights[]; } uLights;
-layout(set = 2, binding = kPathBindingAlias, scalar) readonly buffer PathAliasBuffer { AliasEntry entries[]; } uAlias;
-layout(set = 2, binding = kPathBindingEmitters, scalar) readonly buffer EmitterBuffer { uint e[]; } uEmitters;
-
 layout(push_constant, scalar) uniform PathPushBlock { PathTracingConstants pc; };
 
 layout(location = kPayloadPrimary) rayPayloadEXT PrimaryPayload payload;
-layout(location = kPathPayloadShadow) rayPayloadEXT uint shadowVisible;
+layout(location = kPayloadShadow) rayPayloadEXT uint shadowVisible;
 
 // ---- Lights -----------------------------------------------------------------------------------
 
@@ -66,7 +63,7 @@ bool traceShadow(PathVertex v, vec3 wi, float dist) {
   ShadowRay ray = shadowRayTo(v.position, v.geoNormal, wi, dist);
   shadowVisible = 0u;
   traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0,
-              kPathMissShadow, ray.origin, 0.0, ray.direction, ray.tMax, kPathPayloadShadow);
+              kPathMissShadow, ray.origin, 0.0, ray.direction, ray.tMax, kPayloadShadow);
   return shadowVisible != 0u;
 }
 

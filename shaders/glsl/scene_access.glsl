@@ -1,4 +1,5 @@
-// GLSL-only: descriptor set 0 (the scene) and hit reconstruction from a visibility record.
+// GLSL-only: descriptor set kSetScene (geometry, materials, textures, lights: shared/bindings.h)
+// and hit reconstruction from a visibility record.
 // Included by every shader that reads scene data. Compute shaders define RESTIR_COMPUTE
 // first: they see everything but the TLAS (tracing is for ray-tracing stages only).
 #ifndef RESTIR_SCENE_ACCESS_GLSL
@@ -10,16 +11,22 @@
 #extension GL_EXT_buffer_reference2 : require
 #extension GL_EXT_nonuniform_qualifier : require
 
+#include "shared/alias_table.h"
+#include "shared/bindings.h"
+#include "shared/lights.h"
 #include "shared/scene_types.h"
 #include "passes/gbuffer/gbuffer_io.h"
 
 #ifndef RESTIR_COMPUTE
-layout(set = 0, binding = kSceneBindingTlas) uniform accelerationStructureEXT uTlas;
+layout(set = kSetScene, binding = kSceneBindingTlas) uniform accelerationStructureEXT uTlas;
 #endif
-layout(set = 0, binding = kSceneBindingInstances, scalar) readonly buffer InstanceBuffer { InstanceRecord instances[]; } uInstances;
-layout(set = 0, binding = kSceneBindingGeometries, scalar) readonly buffer GeometryBuffer { GeometryRecord geometries[]; } uGeometries;
-layout(set = 0, binding = kSceneBindingMaterials, scalar) readonly buffer MaterialBuffer { Material materials[]; } uMaterials;
-layout(set = 0, binding = kSceneBindingTextures) uniform sampler2D uTextures[];
+layout(set = kSetScene, binding = kSceneBindingInstances, scalar) readonly buffer InstanceBuffer { InstanceRecord instances[]; } uInstances;
+layout(set = kSetScene, binding = kSceneBindingGeometries, scalar) readonly buffer GeometryBuffer { GeometryRecord geometries[]; } uGeometries;
+layout(set = kSetScene, binding = kSceneBindingMaterials, scalar) readonly buffer MaterialBuffer { Material materials[]; } uMaterials;
+layout(set = kSetScene, binding = kSceneBindingLights, scalar) readonly buffer LightBuffer { LightRecord lights[]; } uLights;
+layout(set = kSetScene, binding = kSceneBindingLightAlias, scalar) readonly buffer AliasBuffer { AliasEntry entries[]; } uAlias;
+layout(set = kSetScene, binding = kSceneBindingEmitters, scalar) readonly buffer EmitterBuffer { uint e[]; } uEmitters;
+layout(set = kSetScene, binding = kSceneBindingTextures) uniform sampler2D uTextures[];
 
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexRef { Vertex v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer IndexRef { uint i[]; };

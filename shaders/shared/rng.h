@@ -17,7 +17,18 @@ struct Rng {
   uint state;
 };
 
-// A stream for (pixel, frame, pass): distinct seeds for every pass that draws numbers.
+// The `pass` argument of rngInit: one name per pass (and per spatial iteration) that draws
+// numbers, all distinct, so no two stages of a frame share a stream.
+RT_CONST uint kSeedInitial = 1u;    // ReSTIR initial sampling
+RT_CONST uint kSeedTemporal = 2u;   // temporal reuse
+RT_CONST uint kSeedSpatial0 = 3u;   // spatial reuse iteration i uses kSeedSpatial0 + i
+RT_CONST uint kMaxSeedSpatialIterations = 8u;  // ... for i < this (DirectLightingSettings::kMaxSpatialIterations)
+RT_CONST uint kSeedPresample = 11u;  // light presampling (after the spatial range)
+RT_CONST uint kSeedShade = 100u;     // shading
+RT_CONST uint kSeedIndirect = 0x1d1ec7u;   // the indirect pass: pcgHash(--seed + this)
+RT_CONST uint kSeedReference = 0x5eedu;    // the reference pass: pcgHash(--seed + this)
+
+// A stream for (pixel, frame, pass), `pass` one of the kSeed* above.
 RT_FN Rng rngInit(uvec2 pixel, uint frame, uint pass) {
   Rng r;
   r.state = pcgHash(pixel.x + pcgHash(pixel.y + pcgHash(frame + pcgHash(pass))));

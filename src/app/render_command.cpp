@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/settings_io.h"
 #include "app/scene_setup.h"
 #include "core/error.h"
 #include "core/image.h"
@@ -15,7 +16,7 @@
 #include "core/metrics.h"
 #include "core/progress.h"
 #include "core/stats.h"
-#include "render/renderer.h"
+#include "frame/renderer.h"
 #include "vk/context.h"
 
 namespace restir::app {
@@ -31,34 +32,15 @@ void renderFrame(render::Renderer& renderer, const Setup& setup, uint32_t f) {
   renderer.render(input);
 }
 
-nlohmann::json directSettingsJson(const passes::DirectLightingSettings& d) {
-  return {
-      {"mode", enumName(kDirectModes, d.mode)},
-      {"reuse", enumName(kReuseModes, d.reuse)},
-      {"light_source", enumName(kLightSources, d.source)},
-      {"bias", enumName(kBiasModes, d.bias)},
-      {"candidates", d.candidates},
-      {"visibility_reuse", d.visibilityReuse},
-      {"temporal_cap", d.temporalCap},
-      {"depth_threshold", d.depthThreshold},
-      {"normal_threshold_degrees", d.normalThresholdDegrees},
-      {"spatial_neighbors", d.spatialNeighbors},
-      {"spatial_radius", d.spatialRadius},
-      {"spatial_iterations", d.spatialIterations},
-      {"spatial_feedback", d.spatialFeedback},
-      {"lambert_only", d.lambertOnly},
-  };
-}
-
-nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const vk::Context& ctx,
+// Facts of the run (scene statistics, device) and `settings`, every value the frame was made with.
+nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setup& setup, const vk::Context& ctx,
                          const render::Renderer& renderer) {
   const auto& st = renderer.gpuScene().stats();
   return {
       {"scene", setup.scene.source},
-      {"width", options.width},
-      {"height", options.height},
-      {"frames", options.frames},
-      {"camera_path", options.cameraPath},
+      {"width", frame.renderer.width},
+      {"height", frame.renderer.height},
+      {"frames", frames},
       {"device", ctx.deviceInfo().name},
       {"driver", ctx.deviceInfo().driver},
       {"triangles", st.triangles},
@@ -71,32 +53,21 @@ nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const
       {"blas_bytes_uncompacted", st.blasBytesUncompacted},
       {"geometry_bytes", st.geometryBytes},
       {"scene_load_s", setup.loadSeconds},
-      {"direct", directSettingsJson(options.direct)},
-      {"accumulate", options.accumulate},
-      {"history_weight", options.historyWeight},
-      {"environment", {setup.scene.environment.x, setup.scene.environment.y, setup.scene.environment.z}},
-      {"mode", enumName(kRenderModes, options.renderMode)},
-      {"indirect",
-       {{"enabled", options.indirect.enabled},
-        {"bounces", options.indirect.bounces},
-        {"candidates", options.indirect.candidates},
-        {"rr_start", options.indirect.rrStart},
-        {"clamp", options.indirect.clamp}}},
-      {"seed", options.seed},
+      {"environment_radiance", {setup.scene.environment.x, setup.scene.environment.y, setup.scene.environment.z}},
       {"reference_samples", renderer.referenceSamples()},
       {"reference_batch", renderer.referenceBatchSize()},
-      {"denoise", enumName(kDenoiseModes, options.denoise.mode)},
+      {"settings", settingsJson(frame)},
   };
 }
 
 // Reference mode: --spp samples per pixel in batches of referenceBatchSize() (one submit each),
 // with a progress bar on a terminal.
-void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, const RenderOptions& options) {
+void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, const RenderCommandOptions& options) {
   render::FrameInput input;
   input.camera = setup.cameraAt(0.0f);
   input.prevCamera = input.camera;
   std::optional<ProgressBar> progress;
-  if (!options.quiet) progress.emplace("reference", options.spp);
+  if (!options.run.quiet) progress.emplace("reference", options.spp);
   const auto start = std::chrono::steady_clock::now();
   uint32_t done = 0;
   while (done < options.spp) {
@@ -112,31 +83,25 @@ void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, cons
             seconds > 0.0 ? done / seconds : 0.0);
 }
 
-void checkOutputs(const RenderOptions& options) {
-  render::parseAov(options.aov);
-  if (!std::isfinite(options.exposure)) throw Error("--exposure: must be a finite number", 2);
-}
-
 }  // namespace
 
-int runRender(const RenderOptions& options) {
-  log::setVerbosity(options.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
-  checkOutputs(options);
-  const render::Aov aov = render::parseAov(options.aov);
+int runRender(const RenderCommandOptions& options) {
+  log::setVerbosity(options.run.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
+  const render::Aov aov = options.frame.output.aov;
   const std::string ext = std::filesystem::path(options.out).extension().string();
   if (ext != ".png" && ext != ".exr") {
     throw Error(fmt::format("--out {}: the file must end in .png or .exr", options.out), 2);
   }
-  Setup setup = loadSetup(options);
-  vk::Context ctx(contextOptions(options));
+  Setup setup = loadSetup(options.frame.scene);
+  vk::Context ctx(contextOptions(options.run));
   log::info("device: {} ({})", ctx.deviceInfo().name, ctx.deviceInfo().driver);
-  render::Renderer renderer(ctx, setup.scene, rendererSettings(options));
+  render::Renderer renderer(ctx, setup.scene, options.frame.renderer);
   const auto& sceneStats = renderer.gpuScene().stats();
   log::info("scene {}: {} triangles ({} instanced), {} emissive triangles, {} punctual lights; BLAS build {:.2f} ms",
             setup.scene.source, sceneStats.triangles, sceneStats.instancedTriangles,
             setup.scene.emissiveTriangles.size(), setup.scene.punctualLights.size(), sceneStats.blasBuildMs);
 
-  if (options.renderMode == render::RenderMode::Reference) {
+  if (options.frame.renderer.mode == render::RenderMode::Reference) {
     renderReferenceSamples(renderer, setup, options);
   } else {
     for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, f);
@@ -147,37 +112,39 @@ int runRender(const RenderOptions& options) {
     writeExr(options.out, raw);
   } else {
     PngOptions png;
-    png.exposure = options.exposure;
+    png.exposure = options.frame.output.exposure;
     const bool beauty = render::isRadianceAov(aov);
     png.toneMap = beauty ? ToneMap::Aces : ToneMap::None;
     png.srgbEncode = beauty || aov == render::Aov::Albedo;
     writePng(options.out, beauty || aov == render::Aov::Albedo ? raw : render::displayAov(aov, raw), png);
   }
-  log::info("wrote {} ({}x{}, {} frame(s))", options.out, options.width, options.height, options.frames);
-  if (!options.stats.empty()) writeStatsJson(options.stats, statsMeta(options, setup, ctx, renderer), renderer.timings());
+  log::info("wrote {} ({}x{}, {} frame(s))", options.out, options.frame.renderer.width, options.frame.renderer.height,
+            options.frames);
+  if (!options.stats.empty()) {
+    writeStatsJson(options.stats, statsMeta(options.frame, options.frames, setup, ctx, renderer), renderer.timings());
+  }
   checkValidation(ctx);
   return 0;
 }
 
-int runBench(const BenchOptions& options) {
-  const RenderOptions& ro = options.render;
-  log::setVerbosity(ro.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
-  checkOutputs(ro);
-  Setup setup = loadSetup(ro);
-  vk::Context ctx(contextOptions(ro));
-  render::Renderer renderer(ctx, setup.scene, rendererSettings(ro));
+int runBench(const BenchCommandOptions& options) {
+  log::setVerbosity(options.run.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
+  const render::RendererSettings& rs = options.frame.renderer;
+  Setup setup = loadSetup(options.frame.scene);
+  vk::Context ctx(contextOptions(options.run));
+  render::Renderer renderer(ctx, setup.scene, rs);
   for (uint32_t f = 0; f < options.warmup; ++f) renderFrame(renderer, setup, f);
   renderer.clearTimings();
-  for (uint32_t f = 0; f < ro.frames; ++f) renderFrame(renderer, setup, options.warmup + f);
-  nlohmann::json meta = statsMeta(ro, setup, ctx, renderer);
+  for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, options.warmup + f);
+  nlohmann::json meta = statsMeta(options.frame, options.frames, setup, ctx, renderer);
   meta["warmup_frames"] = options.warmup;
   writeStatsJson(options.json, meta, renderer.timings());
-  if (ro.quiet) {
+  if (options.run.quiet) {
     checkValidation(ctx);
     return 0;
   }
-  std::printf("%s %ux%u on %s: %llu triangles, BLAS build %.3f ms\n", setup.scene.source.c_str(), ro.width,
-              ro.height, ctx.deviceInfo().name.c_str(),
+  std::printf("%s %ux%u on %s: %llu triangles, BLAS build %.3f ms\n", setup.scene.source.c_str(), rs.width,
+              rs.height, ctx.deviceInfo().name.c_str(),
               static_cast<unsigned long long>(renderer.gpuScene().stats().triangles),
               renderer.gpuScene().stats().blasBuildMs);
   for (const auto& p : renderer.timings()) {

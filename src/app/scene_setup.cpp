@@ -2,6 +2,7 @@
 #include "app/scene_setup.h"
 
 #include <chrono>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -11,8 +12,28 @@
 
 namespace restir::app {
 
-Setup loadSetup(const RenderOptions& options) {
+glm::vec3 parseEnvironment(const std::string& text) {
+  if (text.empty()) return glm::vec3(0.0f);
+  std::vector<float> values;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    float v = 0.0f;
+    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string error = settings::parse(part, v, settings::Range<float>{0.0f, 3.0e38f});
+    if (!error.empty()) throw Error(fmt::format("--environment {}: {}", text, error), 2);
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() == 1) return glm::vec3(values[0]);
+  if (values.size() == 3) return glm::vec3(values[0], values[1], values[2]);
+  throw Error(fmt::format("--environment {}: give one value (grey) or three (R,G,B)", text), 2);
+}
+
+Setup loadSetup(const SceneOptions& options) {
   Setup setup;
+  const glm::vec3 environment = parseEnvironment(options.environment);  // bad values fail before the load
   const auto loadStart = std::chrono::steady_clock::now();
   scene::LoadOptions loadOptions;
   loadOptions.builtinLights = options.lights;
@@ -21,11 +42,7 @@ Setup loadSetup(const RenderOptions& options) {
   }
   setup.scene = scene::loadScene(options.scene, loadOptions);
   for (const auto& w : setup.scene.warnings) log::warn("{}", w);
-  if (options.environment.size() == 2) throw Error("--environment: give one value (grey) or three (R,G,B)", 2);
-  if (options.environment.size() == 1) setup.scene.environment = glm::vec3(options.environment[0]);
-  if (options.environment.size() == 3) {
-    setup.scene.environment = glm::vec3(options.environment[0], options.environment[1], options.environment[2]);
-  }
+  if (!options.environment.empty()) setup.scene.environment = environment;
   if (setup.scene.emissiveTriangles.empty() && setup.scene.punctualLights.empty() &&
       setup.scene.environment == glm::vec3(0.0f)) {
     log::warn("{}: the scene has no lights; it renders black unless lit by --environment (e.g. --environment 1)",
@@ -49,26 +66,11 @@ Setup loadSetup(const RenderOptions& options) {
   return setup;
 }
 
-vk::ContextOptions contextOptions(const RenderOptions& options) {
+vk::ContextOptions contextOptions(const RunOptions& options) {
   vk::ContextOptions ctxOptions;
   ctxOptions.validation = options.validate;
   ctxOptions.device = options.device;
   return ctxOptions;
-}
-
-render::RendererSettings rendererSettings(const RenderOptions& options) {
-  render::RendererSettings settings;
-  settings.width = options.width;
-  settings.height = options.height;
-  settings.jitter = options.jitter;
-  settings.direct = options.direct;
-  settings.accumulate = options.accumulate;
-  settings.historyWeight = options.historyWeight;
-  settings.mode = options.renderMode;
-  settings.indirect = options.indirect;
-  settings.seed = options.seed;
-  settings.denoise = options.denoise;
-  return settings;
 }
 
 void checkValidation(const vk::Context& ctx) {

@@ -5,8 +5,8 @@
 
 #include <optional>
 
-#include "app/commands.h"
-#include "render/renderer.h"
+#include "app/options.h"
+#include "frame/renderer.h"
 #include "scene/camera_path.h"
 #include "scene/scene.h"
 #include "vk/context.h"
@@ -21,10 +21,11 @@ struct Setup {
   scene::Camera cameraAt(float frame) const { return path ? path->at(base, frame) : base; }
 };
 
-// Throws restir::Error (exit code 2 for a bad --camera index).
-Setup loadSetup(const RenderOptions& options);
-vk::ContextOptions contextOptions(const RenderOptions& options);
-render::RendererSettings rendererSettings(const RenderOptions& options);
+// Throws restir::Error (exit code 2 for a bad --camera index or --environment value).
+Setup loadSetup(const SceneOptions& options);
+vk::ContextOptions contextOptions(const RunOptions& options);
+// --environment: "" (none, black), "L" or "R,G,B" (finite, non-negative radiance).
+glm::vec3 parseEnvironment(const std::string& text);
 // Throws restir::Error when validation is on and reported errors.
 void checkValidation(const vk::Context& ctx);
 

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "passes/gbuffer/gbuffer_io.h"
+#include "shared/bindings.h"
 #include "vk/check.h"
 
 namespace restir::render {
@@ -216,8 +216,9 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
   m_instances = vk::Buffer(ctx, std::max<size_t>(m_tlasInstances.size(), 1) * sizeof(InstanceRecord),
                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload, "instance records");
   m_tlas = std::make_unique<vk::Tlas>(ctx, uint32_t(m_tlasInstances.size()));
+  m_lights = std::make_unique<GpuLights>(ctx, scene, m_tlasInstances);
 
-  // ---- Descriptor set 0 -----------------------------------------------------------------------
+  // ---- The scene set ----------------------------------------------------------------------------
   const VkShaderStageFlags rayStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
                                        VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_MISS_BIT_KHR |
                                        VK_SHADER_STAGE_COMPUTE_BIT;
@@ -229,6 +230,9 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
           {shared::kSceneBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingGeometries, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
+          {shared::kSceneBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
+          {shared::kSceneBindingLightAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
+          {shared::kSceneBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16384, rayStages, true},
       },
       textureCount, "scene");
@@ -236,6 +240,9 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
   m_set.writeBuffer(shared::kSceneBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_instances.handle());
   m_set.writeBuffer(shared::kSceneBindingGeometries, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_geometries.handle());
   m_set.writeBuffer(shared::kSceneBindingMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_materials.handle());
+  m_set.writeBuffer(shared::kSceneBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lights->records().handle());
+  m_set.writeBuffer(shared::kSceneBindingLightAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lights->alias().handle());
+  m_set.writeBuffer(shared::kSceneBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lights->emitters().handle());
   m_set.writeSampledImages(shared::kSceneBindingTextures, imageInfos);
 }
 

@@ -1,10 +1,12 @@
 // The scene on the GPU: one vertex and one index buffer for all primitives, materials, bindless
-// textures, one compacted BLAS per mesh, a TLAS over the instances, and descriptor set 0.
+// textures, one compacted BLAS per mesh, a TLAS over the instances, the lights (gpu_lights.h),
+// and the descriptor set kSetScene (shared/bindings.h) that holds them all.
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "render/gpu_lights.h"
 #include "scene/scene.h"
 #include "vk/accel.h"
 #include "vk/pipeline.h"
@@ -39,6 +41,7 @@ class GpuScene {
   // The scene instance of each TLAS instance (gl_InstanceID indexes this).
   const std::vector<uint32_t>& tlasInstances() const { return m_tlasInstances; }
   const scene::Scene& scene() const { return m_scene; }
+  const GpuLights& lights() const { return *m_lights; }
 
  private:
   const vk::Context& m_ctx;
@@ -54,6 +57,7 @@ class GpuScene {
   std::vector<uint32_t> m_firstGeometry;   // per mesh
   std::vector<uint32_t> m_tlasInstances;   // scene instance index of each TLAS instance
   std::unique_ptr<vk::Tlas> m_tlas;
+  std::unique_ptr<GpuLights> m_lights;
   vk::DescriptorSet m_set;
   GpuSceneStats m_stats;
   bool m_hasMotion = false;

@@ -22,6 +22,22 @@ class GpuTimer {
   // After the frame's work completed: appends each scope's time to its history.
   void collect();
 
+  // A timestamp pair around a scope's lifetime: `auto t = timer.scope(cmd, "initial");`.
+  class Scope {
+   public:
+    Scope(GpuTimer& timer, VkCommandBuffer cmd, const std::string& name) : m_timer(timer), m_cmd(cmd) {
+      m_timer.begin(cmd, name);
+    }
+    ~Scope() { m_timer.end(m_cmd); }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    GpuTimer& m_timer;
+    VkCommandBuffer m_cmd;
+  };
+  [[nodiscard]] Scope scope(VkCommandBuffer cmd, const std::string& name) { return Scope(*this, cmd, name); }
+
   const std::vector<PassTiming>& history() const { return m_history; }
   void clearHistory() { m_history.clear(); }
 

@@ -12,7 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
-#include "render/renderer.h"
+#include "frame/renderer.h"
 #include "scene/geometry.h"
 #include "scene/scene.h"
 #include "vk/context.h"

@@ -16,7 +16,7 @@
 namespace restir::test {
 namespace {
 
-using passes::GBufferTarget;
+using render::GBufferTarget;
 using render::Aov;
 
 render::RendererSettings accumulationSettings(uint32_t w, uint32_t h, bool accumulate, float historyWeight) {

@@ -62,8 +62,8 @@ TEST_F(DefaultScene, RendersFramesWithMovingObject) {
     in.frameIndex = f;
     r.render(in);
   }
-  ImageF pos = r.readbackTarget(passes::GBufferTarget::Position);
-  ImageF motion = r.readbackTarget(passes::GBufferTarget::Motion);
+  ImageF pos = r.readbackTarget(render::GBufferTarget::Position);
+  ImageF motion = r.readbackTarget(render::GBufferTarget::Motion);
   size_t hits = 0, movingPixels = 0;
   for (uint32_t y = 0; y < settings.height; ++y) {
     for (uint32_t x = 0; x < settings.width; ++x) {

@@ -19,7 +19,7 @@ namespace restir::test {
 namespace {
 
 using passes::DenoiseMode;
-using passes::GBufferTarget;
+using render::GBufferTarget;
 using render::Aov;
 
 render::RendererSettings settingsFor(uint32_t w, uint32_t h, DenoiseMode mode) {

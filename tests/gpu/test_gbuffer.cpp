@@ -7,7 +7,7 @@
 namespace restir::test {
 namespace {
 
-using passes::GBufferTarget;
+using render::GBufferTarget;
 
 constexpr uint32_t kW = 64, kH = 48;
 const glm::dvec2 kRes(kW, kH);

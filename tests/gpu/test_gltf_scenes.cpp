@@ -9,7 +9,7 @@
 namespace restir::test {
 namespace {
 
-using passes::GBufferTarget;
+using render::GBufferTarget;
 
 struct Frame {
   ImageF albedo, emission;

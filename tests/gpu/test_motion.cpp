@@ -5,7 +5,7 @@
 namespace restir::test {
 namespace {
 
-using passes::GBufferTarget;
+using render::GBufferTarget;
 
 constexpr uint32_t kW = 80, kH = 60;
 const glm::dvec2 kRes(kW, kH);

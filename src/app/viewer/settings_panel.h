@@ -1,6 +1,7 @@
-// The viewer's settings: what the panel edits and scripts `set`, grouped as the passes are.
-// A later feature adds its fields to ViewerSettings, a group to drawSettingsPanel, and (for
-// scripts) a name to setFromText; RendererSettings changes rebuild the Renderer.
+// The viewer's settings: the frame's settings (app/options.h) plus the viewer's own controls,
+// all declared with visit() (core/settings.h). The panel draws a widget per declaration and a
+// script's `set NAME VALUE` reaches any of them by name; the viewer compares settings before and
+// after an edit to decide what to rebuild (viewer.cpp).
 #pragma once
 
 #include <cstdint>
@@ -8,32 +9,48 @@
 #include <string>
 #include <vector>
 
-#include "render/renderer.h"
+#include "app/options.h"
+#include "core/stats.h"
+#include "scene/scene.h"
 
 namespace restir::app {
 
-struct ViewerSettings {
-  render::RendererSettings renderer;  // width/height follow the window; the rest, the panel
-  render::Aov aov = render::Aov::Color;
-  float exposure = 0.0f;  // stops
+// What only the viewer has: presentation and the camera-path player.
+struct ViewerControls {
   bool vsync = true;
   bool showPanel = true;
-  // Camera-path player (with --camera-path): the animation time and whether it advances.
-  bool followPath = true;  // false once the free camera moves; R re-attaches
-  bool playing = true;
-  float pathFrame = 0.0f;
+  bool playing = true;       // with --camera-path: the animation time advances a frame per frame
+  float pathFrame = 0.0f;    // the animation and camera-path time
   float cameraSpeed = 1.0f;  // scene units per second (mirrors FlyCamera)
+
+  template <typename V>
+  void visit(V& v) {
+    using settings::Range;
+    v(vsync, {"vsync", "Wait for vertical sync (FIFO); off = MAILBOX or IMMEDIATE (key V)"});
+    v(showPanel, {"panel", "Show this panel (key F1)"});
+    v(playing, {"play", "Advance the animation and camera-path time by a frame per frame"});
+    v(pathFrame, {"time", "Animation and camera-path time", "frames"}, Range<float>{0.0f, 1e9f});
+    v(cameraSpeed, {"camera-speed", "Free camera speed (mouse wheel)", "units/s"}, Range<float>{1e-4f, 1e6f});
+  }
+  bool operator==(const ViewerControls&) const = default;
 };
 
-// What an edit asks the viewer to do.
-struct SettingsChange {
-  bool renderer = false;   // RendererSettings changed: rebuild the Renderer
-  bool live = false;       // RendererSettings changed in a way Renderer::applySettings takes
-  bool swapchain = false;  // vsync changed: rebuild the swapchain
-  bool cameraSpeed = false;
+struct ViewerSettings {
+  FrameSettings frame;  // frame.renderer's width and height follow the window
+  ViewerControls controls;
+  bool followPath = true;  // state: false once the free camera moves; R re-attaches
+
+  template <typename V>
+  void visit(V& v) {
+    frame.visit(v);
+    v.group("viewer", "Viewer", controls);
+  }
+};
+
+// Actions the panel's buttons ask for (settings changes are found by comparison).
+struct PanelActions {
   bool resetCamera = false;
   bool screenshot = false;
-  SettingsChange& operator|=(const SettingsChange& o);
 };
 
 // The last frames' times, for the graphs (at most kHistoryFrames per series).
@@ -67,15 +84,13 @@ struct PanelInfo {
   const FrameHistory* history = nullptr;
 };
 
-// Draws the panel (inside an ImGui frame) at panel_layout.h's rectangle.
-SettingsChange drawSettingsPanel(ViewerSettings& settings, const PanelInfo& info);
+// Draws the panel (inside an ImGui frame) at panel_layout.h's rectangle: one widget per setting
+// (ranges as declared), the scene and device facts, camera actions and the timing graphs.
+PanelActions drawSettingsPanel(ViewerSettings& settings, const PanelInfo& info);
 
-// The --aov name of an AOV ("color", "normal", ...).
-std::string aovName(render::Aov aov);
-
-// A script's `set NAME VALUE`: exposure <stops>, time <frames> (the animation and camera-path
-// clock), play on|off (whether it advances a frame per frame), aov <name>, jitter on|off,
-// vsync on|off, panel on|off. Throws restir::Error (exit code 2) naming the problem.
-SettingsChange setFromText(ViewerSettings& settings, const std::string& name, const std::string& value);
+// A script's `set NAME VALUE`, NAME any setting's name (as on the command line, e.g. `set
+// candidates 8`, `set aov normal`, `set time 12`, `set vsync off`). Throws restir::Error (exit
+// code 2) naming the problem: an unknown name, or a value the command line would reject.
+void setFromText(ViewerSettings& settings, const std::string& name, const std::string& value);
 
 }  // namespace restir::app

@@ -23,7 +23,8 @@
 #include "app/viewer/script.h"
 #include "app/viewer/settings_panel.h"
 #include "app/viewer/swapchain.h"
-#include "app/viewer/view_options.h"
+#include "app/commands.h"
+#include "app/settings_io.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "vk/check.h"
@@ -78,7 +79,7 @@ std::string exrPathFor(const std::string& png) {
 
 class Viewer {
  public:
-  explicit Viewer(const ViewOptions& options);
+  explicit Viewer(const ViewCommandOptions& options);
   ~Viewer() { shutdown(); }
   Viewer(const Viewer&) = delete;
   Viewer& operator=(const Viewer&) = delete;
@@ -100,7 +101,11 @@ class Viewer {
   void renderOne();
   bool present(const std::string& capture);
   void writeCapture(const std::string& path, const vk::Buffer& pixels, VkExtent2D extent, bool bgra);
-  void apply(const SettingsChange& change);
+  // Applies what differs between `before` and m_settings: a new scene (reload), a new size (the
+  // window is resized), vsync (the swapchain), the camera speed, the rest live.
+  void applySettings(const ViewerSettings& before);
+  void applyActions(const PanelActions& actions);
+  void reload();
   void handleKey(int key);
   FlyCamera::Input gatherInput(float seconds);
   scene::Camera currentCamera() const;
@@ -113,7 +118,7 @@ class Viewer {
   static void onKey(GLFWwindow* window, int key, int scancode, int action, int mods);
   static void onScroll(GLFWwindow* window, double dx, double dy);
 
-  ViewOptions m_options;
+  ViewCommandOptions m_options;
   std::vector<ScriptCommand> m_script;
   std::unique_ptr<GlfwSession> m_glfw;
   Setup m_setup;
@@ -149,7 +154,7 @@ class Viewer {
   uint32_t m_screenshotCount = 0;
 };
 
-Viewer::Viewer(const ViewOptions& options) : m_options(options) {
+Viewer::Viewer(const ViewCommandOptions& options) : m_options(options) {
   try {
     init();
   } catch (...) {
@@ -159,9 +164,6 @@ Viewer::Viewer(const ViewOptions& options) : m_options(options) {
 }
 
 void Viewer::init() {
-  const RenderOptions& ro = m_options.render;
-  m_settings.aov = render::parseAov(ro.aov);
-  if (!std::isfinite(ro.exposure)) throw Error("--exposure: must be a finite number", 2);
   if (!m_options.screenshot.empty() && std::filesystem::path(m_options.screenshot).extension() != ".png") {
     throw Error(fmt::format("--screenshot {}: the file must end in .png", m_options.screenshot), 2);
   }
@@ -181,27 +183,27 @@ void Viewer::init() {
   if (!m_options.script.empty()) {
     for (const auto& c : parseScript(m_options.script)) m_script.push_back(c);
   }
-  m_settings.exposure = ro.exposure;
-  m_settings.vsync = m_options.vsync;
-  m_settings.showPanel = !m_options.noPanel;
-  m_settings.renderer = rendererSettings(ro);
+  m_settings.frame = m_options.frame;
+  m_settings.controls.vsync = !m_options.noVsync;
+  m_settings.controls.showPanel = !m_options.noPanel;
 
   m_glfw = std::make_unique<GlfwSession>();
-  m_setup = loadSetup(ro);
+  m_setup = loadSetup(m_settings.frame.scene);
   m_fly.reset(m_setup.base, glm::length(m_setup.scene.bounds().extent()));
-  m_settings.cameraSpeed = m_fly.speed();
+  m_settings.controls.cameraSpeed = m_fly.speed();
 
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
   const std::string title = "restir: " + m_setup.scene.source;
-  m_window = glfwCreateWindow(int(ro.width), int(ro.height), title.c_str(), nullptr, nullptr);
+  m_window = glfwCreateWindow(int(m_settings.frame.renderer.width), int(m_settings.frame.renderer.height), title.c_str(),
+                              nullptr, nullptr);
   if (!m_window) throw Error(fmt::format("view: cannot create a window ({})", g_glfwError));
   glfwSetWindowUserPointer(m_window, this);
   // Installed before ImGui's backend, which chains to them.
   glfwSetKeyCallback(m_window, onKey);
   glfwSetScrollCallback(m_window, onScroll);
 
-  vk::ContextOptions ctxOptions = contextOptions(ro);
+  vk::ContextOptions ctxOptions = contextOptions(m_options.run);
   uint32_t glfwExtensionCount = 0;
   const char** glfwExtensions = glfwGetRequiredInstanceExtensions(&glfwExtensionCount);
   if (!glfwExtensions) throw Error(fmt::format("view: no Vulkan surface support for this display ({})", g_glfwError));
@@ -314,7 +316,7 @@ void Viewer::rebuild(bool swapchain) {
   glfwGetFramebufferSize(m_window, &width, &height);
   const VkExtent2D current = m_swapchain->extent();
   if (swapchain || m_swapchainStale || current.width != uint32_t(width) || current.height != uint32_t(height)) {
-    m_swapchain->rebuild(uint32_t(width), uint32_t(height), m_settings.vsync);
+    m_swapchain->rebuild(uint32_t(width), uint32_t(height), m_settings.controls.vsync);
     m_swapchainStale = false;
     VkSemaphoreCreateInfo semInfo{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     while (m_renderDone.size() < m_swapchain->imageCount()) {
@@ -326,9 +328,9 @@ void Viewer::rebuild(bool swapchain) {
   }
   const VkExtent2D extent = m_swapchain->extent();
   m_renderer.reset();  // free the old targets before allocating the new ones
-  m_settings.renderer.width = extent.width;
-  m_settings.renderer.height = extent.height;
-  m_renderer = std::make_unique<render::Renderer>(*m_ctx, m_setup.scene, m_settings.renderer);
+  m_settings.frame.renderer.width = extent.width;
+  m_settings.frame.renderer.height = extent.height;
+  m_renderer = std::make_unique<render::Renderer>(*m_ctx, m_setup.scene, m_settings.frame.renderer);
   m_presenter->resize(extent.width, extent.height);
   m_haveFrame = false;
   m_frameIndex = 0;  // a new Renderer starts its frame sequence (and temporal history) afresh
@@ -348,33 +350,56 @@ void Viewer::onScroll(GLFWwindow* window, double /* dx */, double dy) {
 }
 
 void Viewer::handleKey(int key) {
-  SettingsChange change;
+  const ViewerSettings before = m_settings;
+  PanelActions actions;
   switch (key) {
-    case GLFW_KEY_R: change.resetCamera = true; break;
+    case GLFW_KEY_R: actions.resetCamera = true; break;
     case GLFW_KEY_P:
-    case GLFW_KEY_F12: change.screenshot = true; break;
-    case GLFW_KEY_V:
-      m_settings.vsync = !m_settings.vsync;
-      change.swapchain = true;
-      break;
-    case GLFW_KEY_F1: m_settings.showPanel = !m_settings.showPanel; break;
+    case GLFW_KEY_F12: actions.screenshot = true; break;
+    case GLFW_KEY_V: m_settings.controls.vsync = !m_settings.controls.vsync; break;
+    case GLFW_KEY_F1: m_settings.controls.showPanel = !m_settings.controls.showPanel; break;
     case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(m_window, GLFW_TRUE); break;
     default: break;
   }
-  apply(change);
+  applyActions(actions);
+  applySettings(before);
 }
 
-void Viewer::apply(const SettingsChange& change) {
-  if (change.cameraSpeed) m_fly.setSpeed(m_settings.cameraSpeed);
-  if (change.resetCamera) {
+void Viewer::applyActions(const PanelActions& actions) {
+  if (actions.resetCamera) {
     m_fly.setCamera(m_setup.base);
     m_settings.followPath = true;
   }
-  if (change.screenshot && m_pendingScreenshot.empty()) m_pendingScreenshot = nextScreenshotPath();
-  if (change.live && !change.renderer && !change.swapchain && m_renderer) m_renderer->applySettings(m_settings.renderer);
-  if (change.renderer || change.swapchain) {
-    if (change.swapchain) log::info("vsync {}", m_settings.vsync ? "on (FIFO)" : "off");
-    rebuild(change.swapchain);
+  if (actions.screenshot && m_pendingScreenshot.empty()) m_pendingScreenshot = nextScreenshotPath();
+}
+
+void Viewer::reload() {
+  vk::check(vkDeviceWaitIdle(m_ctx->device()), "vkDeviceWaitIdle");
+  m_renderer.reset();
+  m_setup = loadSetup(m_settings.frame.scene);
+  m_fly.reset(m_setup.base, glm::length(m_setup.scene.bounds().extent()));
+  m_settings.controls.cameraSpeed = m_fly.speed();
+  m_settings.followPath = true;
+  glfwSetWindowTitle(m_window, ("restir: " + m_setup.scene.source).c_str());
+}
+
+void Viewer::applySettings(const ViewerSettings& before) {
+  const render::RendererSettings& now = m_settings.frame.renderer;
+  if (m_settings.controls.cameraSpeed != before.controls.cameraSpeed) m_fly.setSpeed(m_settings.controls.cameraSpeed);
+  const bool newScene = !(m_settings.frame.scene == before.frame.scene);
+  if (newScene) reload();
+  if (now.width != before.frame.renderer.width || now.height != before.frame.renderer.height) {
+    const uint32_t width = now.width, height = now.height;
+    m_settings.frame.renderer.width = before.frame.renderer.width;  // the window decides; rebuild() sets them
+    m_settings.frame.renderer.height = before.frame.renderer.height;
+    resizeWindow(width, height);
+  }
+  const bool vsync = m_settings.controls.vsync != before.controls.vsync;
+  if (vsync) log::info("vsync {}", m_settings.controls.vsync ? "on (FIFO)" : "off");
+  if (newScene || vsync) {
+    rebuild(vsync);
+  } else if (!(now == before.frame.renderer) && m_renderer) {
+    m_renderer->applySettings(now);
   }
 }
 
@@ -383,7 +408,7 @@ std::string Viewer::nextScreenshotPath() {
 }
 
 scene::Camera Viewer::currentCamera() const {
-  if (m_setup.path && m_settings.followPath) return m_setup.path->at(m_setup.base, m_settings.pathFrame);
+  if (m_setup.path && m_settings.followPath) return m_setup.path->at(m_setup.base, m_settings.controls.pathFrame);
   return m_fly.camera();
 }
 
@@ -415,7 +440,7 @@ void Viewer::renderOne() {
 
   if (m_scroll != 0.0f) {
     m_fly.scaleSpeed(m_scroll);
-    m_settings.cameraSpeed = m_fly.speed();
+    m_settings.controls.cameraSpeed = m_fly.speed();
     m_scroll = 0.0f;
   }
   if (m_setup.path && m_settings.followPath) m_fly.setCamera(currentCamera());
@@ -424,7 +449,7 @@ void Viewer::renderOne() {
   render::FrameInput input;
   input.camera = currentCamera();
   input.prevCamera = m_haveFrame ? m_prevCamera : input.camera;
-  input.frame = m_settings.pathFrame;
+  input.frame = m_settings.controls.pathFrame;
   input.frameIndex = m_frameIndex++;
   m_renderer->render(input);
   m_history.add(m_renderer->timings(), seconds * 1000.0f);
@@ -432,10 +457,11 @@ void Viewer::renderOne() {
   m_haveFrame = true;
   m_prevCamera = input.camera;
 
-  if (m_settings.playing) {
-    m_settings.pathFrame += 1.0f;
+  if (m_settings.controls.playing) {
+    float& time = m_settings.controls.pathFrame;
+    time += 1.0f;
     const float length = m_setup.path && !m_setup.path->keyframes().empty() ? m_setup.path->keyframes().back().frame : 0.0f;
-    if (m_setup.path && length > 0.0f && m_settings.pathFrame > length) m_settings.pathFrame = 0.0f;
+    if (m_setup.path && length > 0.0f && time > length) time = 0.0f;
   }
 }
 
@@ -479,10 +505,19 @@ bool Viewer::frame(bool renderNew, const std::string& capture) {
   ImGui_ImplVulkan_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
-  SettingsChange change;
-  if (m_settings.showPanel) change = drawSettingsPanel(m_settings, panelInfo());
+  const ViewerSettings before = m_settings;
+  PanelActions actions;
+  if (m_settings.controls.showPanel) actions = drawSettingsPanel(m_settings, panelInfo());
   ImGui::Render();
-  apply(change);
+  applyActions(actions);
+  try {
+    applySettings(before);
+  } catch (const Error& e) {  // e.g. a scene file typed into the panel that does not load
+    log::warn("{}; keeping the previous settings", e.what());
+    m_settings.frame.scene = before.frame.scene;
+    reload();
+    rebuild(false);
+  }
 
   if (renderNew || !m_haveFrame) renderOne();
   for (int attempt = 0; attempt < 3; ++attempt) {
@@ -500,7 +535,7 @@ bool Viewer::present(const std::string& capture) {
   if (acquired == VK_ERROR_OUT_OF_DATE_KHR) return false;
   if (acquired != VK_SUBOPTIMAL_KHR) vk::check(acquired, "vkAcquireNextImageKHR");
 
-  const render::Aov aov = m_settings.aov;
+  const render::Aov aov = m_settings.frame.output.aov;
   const bool cpuImage = aov != render::Aov::Color;
   if (cpuImage && (m_stagedAov != aov || m_stagedFrame != m_frameIndex)) {
     m_presenter->stageCpuImage(displayImageOf(aov, m_renderer->readback(aov)));
@@ -508,7 +543,7 @@ bool Viewer::present(const std::string& capture) {
     m_stagedFrame = m_frameIndex;
   }
   shared::PresentConstants constants{};
-  constants.exposureScale = std::exp2(m_settings.exposure);
+  constants.exposureScale = std::exp2(m_settings.frame.output.exposure);
   constants.aces = isBeauty(aov) ? 1u : 0u;
   constants.srgb = isBeauty(aov) || aov == render::Aov::Albedo ? 1u : 0u;
 
@@ -534,7 +569,7 @@ bool Viewer::present(const std::string& capture) {
   pass.framebuffer = m_swapchain->framebuffer(index);
   pass.renderArea.extent = extent;
   vkCmdBeginRenderPass(m_cmd, &pass, VK_SUBPASS_CONTENTS_INLINE);
-  if (m_settings.showPanel) ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), m_cmd);
+  if (m_settings.controls.showPanel) ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), m_cmd);
   vkCmdEndRenderPass(m_cmd);
 
   if (!capture.empty()) {
@@ -602,9 +637,9 @@ void Viewer::writeCapture(const std::string& path, const vk::Buffer& pixels, VkE
   png.srgbEncode = false;
   writePng(path, shown, png);
   const std::string exr = exrPathFor(path);
-  writeExr(exr, m_renderer->readback(m_settings.aov));
+  writeExr(exr, m_renderer->readback(m_settings.frame.output.aov));
   log::info("wrote {} (window, {}x{}) and {} (linear {})", path, extent.width, extent.height, exr,
-            aovName(m_settings.aov));
+            settings::formatChoice(m_settings.frame.output.aov, settings::Choices<render::Aov>(render::kAovChoices)));
 }
 
 void Viewer::resizeWindow(uint32_t width, uint32_t height) {
@@ -626,7 +661,12 @@ int Viewer::runScript(const std::vector<ScriptCommand>& commands) {
           if (!frame(/* renderNew = */ true)) return 0;
         }
         break;
-      case ScriptCommand::Kind::Set: apply(setFromText(m_settings, c.name, c.value)); break;
+      case ScriptCommand::Kind::Set: {
+        const ViewerSettings before = m_settings;
+        setFromText(m_settings, c.name, c.value);
+        applySettings(before);
+        break;
+      }
       case ScriptCommand::Kind::Key: handleKey(scriptKeyCode(c.name)); break;
       case ScriptCommand::Kind::Screenshot:
         if (!frame(/* renderNew = */ false, c.name)) return 0;
@@ -660,8 +700,8 @@ int Viewer::run() {
 
 }  // namespace
 
-int runView(const ViewOptions& options) {
-  log::setVerbosity(options.render.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
+int runView(const ViewCommandOptions& options) {
+  log::setVerbosity(options.run.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
   Viewer viewer(options);
   return viewer.run();
 }

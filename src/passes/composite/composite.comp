@@ -8,20 +8,14 @@
 //   settles at the history weight.
 // The accumulation holds (mean, frames); non-finite values are written as black.
 #include "shared/shared_defs.h"
-#include "passes/gbuffer/gbuffer_io.h"
+#include "glsl/gbuffer_access.glsl"
 #include "passes/composite/composite_io.h"
 
 layout(local_size_x = kCompositeGroupSize, local_size_y = kCompositeGroupSize) in;
 
-layout(set = 0, binding = kGBufferBindingFrame, scalar) uniform FrameBlock { FrameConstants uFrame; };
-layout(set = 0, binding = kGBufferBindingPosition, rgba32f) uniform readonly image2D uPosition;
-layout(set = 0, binding = kGBufferBindingNormal, rgba32f) uniform readonly image2D uNormal;
-layout(set = 0, binding = kGBufferBindingMotion, rgba32f) uniform readonly image2D uMotion;
-layout(set = 0, binding = kGBufferBindingEmission, rgba32f) uniform readonly image2D uEmission;
-layout(set = 0, binding = kGBufferBindingColor, rgba32f) uniform writeonly image2D uColor;
-layout(set = 1, binding = kCompositeBindingLighting, rgba32f) uniform readonly image2D uLighting;
-layout(set = 1, binding = kCompositeBindingAccum, rgba32f) uniform writeonly image2D uAccum;
-layout(set = 1, binding = kCompositeBindingHistory, rgba32f) uniform readonly image2D uHistory;
+layout(set = kSetPass, binding = kCompositeBindingLighting, rgba32f) uniform readonly image2D uLighting;
+layout(set = kSetPass, binding = kCompositeBindingAccum, rgba32f) uniform writeonly image2D uAccum;
+layout(set = kSetPass, binding = kCompositeBindingHistory, rgba32f) uniform readonly image2D uHistory;
 
 #include "passes/gbuffer/reprojection.glsl"
 

@@ -6,8 +6,7 @@
 
 RT_BEGIN_NAMESPACE
 
-// Set 0 is the current G-buffer (emission, colour, position, normal, motion), set 2 last frame's
-// (reprojection.glsl); set 1:
+// Set kSetPass (the G-buffer sets: shared/bindings.h):
 RT_CONST uint kCompositeBindingLighting = 0u;  // rgba32f: reflected radiance of this frame (no emission)
 RT_CONST uint kCompositeBindingAccum = 1u;     // rgba32f: this frame's accumulation (rgb mean, a frames)
 RT_CONST uint kCompositeBindingHistory = 2u;   // rgba32f: last frame's accumulation (ping-pong partner)

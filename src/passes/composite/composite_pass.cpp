@@ -1,5 +1,10 @@
-// Composite pass: pipeline, lighting/accumulation images.
+// Composite pass: pipeline, accumulation images and the accumulation decisions.
 #include "passes/composite/composite_pass.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "frame/renderer_settings.h"
 
 namespace restir::passes {
 namespace {
@@ -10,11 +15,11 @@ const uint32_t kComposite[] =
 
 }  // namespace
 
-CompositePass::CompositePass(const vk::Context& ctx, const GBufferPass& gbuffer) : m_ctx(ctx), m_gbuffer(gbuffer) {
+CompositePass::CompositePass(const render::PassResources& resources) : m_resources(resources) {
+  const vk::Context& ctx = resources.ctx;
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  m_lighting = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "lighting");
   for (uint32_t i = 0; i < 2; ++i) {
-    m_accum[i] = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage,
+    m_accum[i] = vk::Image(ctx, resources.width(), resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage,
                            i == 0 ? "accumulation 0" : "accumulation 1");
   }
   const VkShaderStageFlags stages = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -28,13 +33,18 @@ CompositePass::CompositePass(const vk::Context& ctx, const GBufferPass& gbuffer)
     m_sets[parity].writeStorageImage(shared::kCompositeBindingHistory, m_accum[1 - parity].view());
   }
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    for (const vk::Image* i : {&m_lighting, &m_accum[0], &m_accum[1]}) {
+    for (const vk::Image* i : {&m_accum[0], &m_accum[1]}) {
       vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
     }
   });
-  const std::vector<VkDescriptorSetLayout> layouts = {gbuffer.setLayout(), m_sets[0].layout(), gbuffer.setLayout()};
-  m_pipeline = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kComposite), layouts,
+  m_pipeline = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kComposite), resources.setLayouts(m_sets[0].layout()),
                                                      uint32_t(sizeof(shared::CompositeConstants)), "composite");
+}
+
+CompositePass::~CompositePass() = default;
+
+bool CompositePass::enabled(const render::RendererSettings& settings) const {
+  return settings.direct.mode != DirectMode::Preview;
 }
 
 VkDescriptorSet CompositePass::setFor(const vk::Image& lighting) {
@@ -45,13 +55,43 @@ VkDescriptorSet CompositePass::setFor(const vk::Image& lighting) {
   return m_sets[m_parity].set();
 }
 
-void CompositePass::record(VkCommandBuffer cmd, const vk::Image& lighting, const shared::CompositeConstants& c) {
-  const uint32_t g = shared::kCompositeGroupSize;
-  m_pipeline->dispatch(cmd, {m_gbuffer.currentSet(), setFor(lighting), m_gbuffer.previousSet()}, &c, sizeof(c),
-                       (m_gbuffer.width() + g - 1) / g, (m_gbuffer.height() + g - 1) / g);
-  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                    VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_ACCESS_MEMORY_READ_BIT | VK_ACCESS_MEMORY_WRITE_BIT);
+void CompositePass::skipped() {
+  m_accumulated = 0;
+  m_history = false;
+}
+
+void CompositePass::resetHistory() {
+  m_accumulated = 0;
+  m_history = false;
+}
+
+void CompositePass::record(render::FrameContext& frame) {
+  const render::RendererSettings& s = frame.settings;
+  // Accumulate while nothing moves (same camera, no animated instances): a running mean; while
+  // something moves: reprojected exponential accumulation. Camera cuts drop the history.
+  if (!s.accumulate || !frame.still) m_accumulated = 0;
+  shared::CompositeConstants c{};
+  if (s.accumulate && frame.still) {
+    c.accumulateMode = shared::kAccumulateMean;
+    c.accumulatedFrames = m_accumulated;
+  } else if (s.accumulate && s.historyWeight > 0.0f) {
+    const float w = std::clamp(s.historyWeight, 0.0f, 0.99f);
+    c.accumulateMode = shared::kAccumulateReprojected;
+    c.historyValid = m_history && m_resources.gbuffer.hasPrevious() && !frame.historyCut ? 1u : 0u;
+    c.maxHistory = 1.0f / (1.0f - w);
+    c.depthTolerance = s.denoise.svgf.depthTolerance;
+    c.normalCosTolerance = std::cos(glm::radians(s.denoise.svgf.normalToleranceDegrees));
+  }
+  {
+    const auto scope = frame.timer.scope(frame.cmd, "composite");
+    const vk::Image& lighting = frame.composited ? *frame.composited : m_resources.images.lighting();
+    const uint32_t g = shared::kCompositeGroupSize;
+    m_pipeline->dispatch(frame.cmd, m_resources.sets(setFor(lighting)), &c, sizeof(c),
+                         (m_resources.width() + g - 1) / g, (m_resources.height() + g - 1) / g);
+  }
   if (c.accumulateMode != shared::kAccumulateOff) m_parity ^= 1u;
+  if (c.accumulateMode == shared::kAccumulateMean) ++m_accumulated;
+  m_history = c.accumulateMode != shared::kAccumulateOff;
 }
 
 }  // namespace restir::passes

@@ -1,41 +1,49 @@
-// The last pass of a frame: emission + lighting into the colour target, with accumulation.
-// It owns the lighting image that the lighting passes write (direct) and add to (indirect),
-// and that a denoiser filters in place of.
+// The last pass of a frame: emission + lighting into the colour target, with accumulation (a
+// running mean of a still view, or reprojected exponential accumulation while the camera or an
+// instance moves).
 #pragma once
 
 #include <memory>
 
 #include "passes/composite/composite_io.h"
-#include "passes/gbuffer/gbuffer_pass.h"
+#include "render/pass.h"
 
 namespace restir::passes {
 
-class CompositePass {
+class CompositePass : public render::Pass {
  public:
-  CompositePass(const vk::Context& ctx, const GBufferPass& gbuffer);
+  explicit CompositePass(const render::PassResources& resources);
+  ~CompositePass() override;
 
-  // `lighting` is the image to composite: lightingImage() or a denoiser's output (rgba32f,
-  // GENERAL layout). `c` says how to accumulate (composite_io.h); a frame that accumulates
-  // writes the other of the two accumulation images than the one it reads as history.
-  void record(VkCommandBuffer cmd, const vk::Image& lighting, const shared::CompositeConstants& c);
+  std::string_view name() const override { return "composite"; }
+  bool enabled(const render::RendererSettings& settings) const override;
+  render::PassIo io() const override {
+    using render::Resource;
+    return {{Resource::GBuffer, Resource::PrevGBuffer, Resource::Lighting, Resource::Denoised}, {Resource::Color}};
+  }
+  // Composites FrameContext::composited (the lighting, or a denoiser's output) into the colour
+  // target (timer scope "composite"), accumulating as RendererSettings::accumulate says; a frame
+  // that accumulates writes the other of the two accumulation images than the one it reads.
+  void record(render::FrameContext& frame) override;
+  void skipped() override;
+  // Drops the accumulation (new settings, a camera cut the front end knows of).
+  void resetHistory() override;
 
-  // Reflected radiance of the frame without the primary-hit emission: the lighting passes
-  // write and add into it.
-  const vk::Image& lightingImage() const { return m_lighting; }
   // The accumulation the last accumulating frame wrote: rgb mean, a frames of history.
   const vk::Image& accumulationImage() const { return m_accum[m_parity ^ 1u]; }
+  uint32_t accumulatedFrames() const { return m_accumulated; }
 
  private:
   VkDescriptorSet setFor(const vk::Image& lighting);
 
-  const vk::Context& m_ctx;
-  const GBufferPass& m_gbuffer;
-  vk::Image m_lighting;
-  vk::Image m_accum[2];      // accumulation ping-pong: frame writes m_accum[m_parity]
+  render::PassResources m_resources;
+  vk::Image m_accum[2];  // accumulation ping-pong: a frame writes m_accum[m_parity]
   vk::DescriptorSet m_sets[2];
   uint32_t m_parity = 0;
   VkImageView m_boundLighting[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   std::unique_ptr<vk::ComputePipeline> m_pipeline;
+  uint32_t m_accumulated = 0;  // frames in the running mean of a still view
+  bool m_history = false;      // the last frame wrote the accumulation image (either mode)
 };
 
 }  // namespace restir::passes

@@ -6,8 +6,8 @@
 
 layout(local_size_x = kDenoiseGroupSize, local_size_y = kDenoiseGroupSize) in;
 
-layout(set = 1, binding = kBilateralBindingInput, rgba32f) uniform readonly image2D uInput;
-layout(set = 1, binding = kBilateralBindingOutput, rgba32f) uniform writeonly image2D uOutput;
+layout(set = kSetPass, binding = kBilateralBindingInput, rgba32f) uniform readonly image2D uInput;
+layout(set = kSetPass, binding = kBilateralBindingOutput, rgba32f) uniform writeonly image2D uOutput;
 
 layout(push_constant, scalar) uniform PushBlock { BilateralConstants pc; };
 

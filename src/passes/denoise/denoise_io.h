@@ -1,6 +1,5 @@
 // Denoiser interface shared by bilateral_pass.cpp, svgf_pass.cpp and their compute shaders:
-// bindings, workgroup size and push constants. Set 0 of every denoiser shader is the current
-// G-buffer (gbuffer_io.h); SVGF's reprojection also binds the previous G-buffer as set 2.
+// bindings, workgroup size and push constants (the G-buffer sets: shared/bindings.h).
 #ifndef RESTIR_DENOISE_IO_H
 #define RESTIR_DENOISE_IO_H
 #include "shared/shared_defs.h"
@@ -9,7 +8,7 @@ RT_BEGIN_NAMESPACE
 
 RT_CONST uint kDenoiseGroupSize = 8u;  // 8x8 threads per workgroup
 
-// ---- Joint bilateral (bilateral.comp), set 1 ----
+// ---- Joint bilateral (bilateral.comp), set kSetPass ----
 RT_CONST uint kBilateralBindingInput = 0u;   // rgba32f: noisy lighting (composite_io.h's lighting image)
 RT_CONST uint kBilateralBindingOutput = 1u;  // rgba32f: filtered lighting, a = 1
 RT_CONST uint kBilateralMaxRadius = 16u;     // largest window half-width (pixels)
@@ -26,16 +25,17 @@ struct BilateralConstants {
   uint pad2;
 };
 
-// ---- SVGF (svgf_*.comp), set 1 (set 2 = previous G-buffer in svgf_reproject.comp) ----
+// ---- SVGF (svgf_*.comp), set kSetPass. Each binding's format is stated here once; svgf_pass.cpp
+// creates the images with it and svgf_common.h declares them with the matching qualifier. ----
 RT_CONST uint kSvgfBindingLighting = 0u;      // rgba32f: noisy lighting of this frame
-RT_CONST uint kSvgfBindingPrevColor = 1u;     // rgba32f: last frame's colour history (demodulated, first a-trous output)
+RT_CONST uint kSvgfBindingPrevColor = 1u;     // rgba16f: last frame's colour history (demodulated, first a-trous output)
 RT_CONST uint kSvgfBindingPrevMoments = 2u;   // rgba32f: last frame's moments (x mu_1, y mu_2, z history length)
 RT_CONST uint kSvgfBindingMoments = 3u;       // rgba32f: this frame's moments, same layout
-RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba32f: temporally integrated demodulated colour, a = 1
-RT_CONST uint kSvgfBindingDepth = 5u;         // rgba32f: x linear depth, y |dz/dx|, z |dz/dy| (per pixel), w 1 if a surface
+RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba16f: temporally integrated demodulated colour, a = 1
+RT_CONST uint kSvgfBindingDepth = 5u;         // rgba32ui: the edge-stopping guide: x linear depth (float bits), y half2 |dz/dx| |dz/dy|, z octahedral normal (snorm16 x 2), w 1 if a surface
 RT_CONST uint kSvgfBindingVariance = 6u;      // rgba32f: x luminance variance (Section 4.2), y history length (the `variance` AOV)
-RT_CONST uint kSvgfBindingAtrousIn = 7u;      // rgba32f: a-trous input, rgb demodulated colour, a variance
-RT_CONST uint kSvgfBindingAtrousOut = 8u;     // rgba32f: a-trous output, same layout
+RT_CONST uint kSvgfBindingAtrousIn = 7u;      // rgba16f: a-trous input, rgb demodulated colour, a variance
+RT_CONST uint kSvgfBindingAtrousOut = 8u;     // rgba16f: a-trous output, same layout
 RT_CONST uint kSvgfBindingOutput = 9u;        // rgba32f: the denoised lighting (last iteration, modulated by albedo)
 RT_CONST uint kSvgfMaxIterations = 8u;        // a-trous levels at most
 

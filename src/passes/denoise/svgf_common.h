@@ -1,4 +1,4 @@
-// GLSL only: SVGF's set 1 (denoise_io.h kSvgfBinding*) and the helpers the svgf_*.comp stages
+// GLSL only: SVGF's set kSetPass (denoise_io.h kSvgfBinding*) and the helpers the svgf_*.comp stages
 // share. See svgf_pass.h for the stage order.
 #ifndef RESTIR_SVGF_COMMON_H
 #define RESTIR_SVGF_COMMON_H
@@ -6,16 +6,16 @@
 
 layout(local_size_x = kDenoiseGroupSize, local_size_y = kDenoiseGroupSize) in;
 
-layout(set = 1, binding = kSvgfBindingLighting, rgba32f) uniform readonly image2D uLighting;
-layout(set = 1, binding = kSvgfBindingPrevColor, rgba16f) uniform readonly image2D uPrevColor;
-layout(set = 1, binding = kSvgfBindingPrevMoments, rgba32f) uniform readonly image2D uPrevMoments;
-layout(set = 1, binding = kSvgfBindingMoments, rgba32f) uniform image2D uMoments;
-layout(set = 1, binding = kSvgfBindingIntegrated, rgba16f) uniform image2D uIntegrated;
-layout(set = 1, binding = kSvgfBindingDepth, rgba32ui) uniform uimage2D uGuide;
-layout(set = 1, binding = kSvgfBindingVariance, rgba32f) uniform writeonly image2D uVariance;
-layout(set = 1, binding = kSvgfBindingAtrousIn, rgba16f) uniform readonly image2D uAtrousIn;
-layout(set = 1, binding = kSvgfBindingAtrousOut, rgba16f) uniform writeonly image2D uAtrousOut;
-layout(set = 1, binding = kSvgfBindingOutput, rgba32f) uniform writeonly image2D uOutput;
+layout(set = kSetPass, binding = kSvgfBindingLighting, rgba32f) uniform readonly image2D uLighting;
+layout(set = kSetPass, binding = kSvgfBindingPrevColor, rgba16f) uniform readonly image2D uPrevColor;
+layout(set = kSetPass, binding = kSvgfBindingPrevMoments, rgba32f) uniform readonly image2D uPrevMoments;
+layout(set = kSetPass, binding = kSvgfBindingMoments, rgba32f) uniform image2D uMoments;
+layout(set = kSetPass, binding = kSvgfBindingIntegrated, rgba16f) uniform image2D uIntegrated;
+layout(set = kSetPass, binding = kSvgfBindingDepth, rgba32ui) uniform uimage2D uGuide;
+layout(set = kSetPass, binding = kSvgfBindingVariance, rgba32f) uniform writeonly image2D uVariance;
+layout(set = kSetPass, binding = kSvgfBindingAtrousIn, rgba16f) uniform readonly image2D uAtrousIn;
+layout(set = kSetPass, binding = kSvgfBindingAtrousOut, rgba16f) uniform writeonly image2D uAtrousOut;
+layout(set = kSetPass, binding = kSvgfBindingOutput, rgba32f) uniform writeonly image2D uOutput;
 
 layout(push_constant, scalar) uniform PushBlock { SvgfConstants pc; };
 

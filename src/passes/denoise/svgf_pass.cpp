@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "frame/renderer_settings.h"
 #include "passes/denoise/bilateral_pass.h"
 
 namespace restir::passes {
@@ -21,8 +22,15 @@ const uint32_t kAtrous[] =
 
 }  // namespace
 
-SvgfPass::SvgfPass(const vk::Context& ctx, const GBufferPass& gbuffer, const vk::Image& lighting)
-    : m_ctx(ctx), m_gbuffer(gbuffer), m_lighting(lighting) {
+SvgfPass::SvgfPass(const render::PassResources& resources) : m_resources(resources) {}
+
+bool SvgfPass::enabled(const render::RendererSettings& settings) const {
+  return settings.direct.mode != DirectMode::Preview && settings.denoise.mode == DenoiseMode::Svgf;
+}
+
+void SvgfPass::allocate(VkCommandBuffer cmd) {
+  const vk::Context& ctx = m_resources.ctx;
+  const render::GBuffer& gbuffer = m_resources.gbuffer;
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   auto image = [&](const char* name) {
     return vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, name);
@@ -38,12 +46,10 @@ SvgfPass::SvgfPass(const vk::Context& ctx, const GBufferPass& gbuffer, const vk:
   m_ping = half("svgf ping");
   m_pong = half("svgf pong");
   m_output = image("svgf output");
-  ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_integrated, &m_depth,
-                               &m_variance, &m_ping, &m_pong, &m_output}) {
-      vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
-    }
-  });
+  for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_integrated, &m_depth,
+                             &m_variance, &m_ping, &m_pong, &m_output}) {
+    vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+  }
 
   const VkShaderStageFlags stages = VK_SHADER_STAGE_COMPUTE_BIT;
   std::vector<vk::DescriptorSet::Binding> bindings;
@@ -62,7 +68,7 @@ SvgfPass::SvgfPass(const vk::Context& ctx, const GBufferPass& gbuffer, const vk:
       in = out;
     }
   }
-  const std::vector<VkDescriptorSetLayout> layouts = {gbuffer.setLayout(), m_sets[0][0].layout(), gbuffer.setLayout()};
+  const std::vector<VkDescriptorSetLayout> layouts = m_resources.setLayouts(m_sets[0][0].layout());
   const uint32_t push = uint32_t(sizeof(shared::SvgfConstants));
   m_reproject = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kReproject), layouts, push, "svgf reproject");
   m_varianceEstimate = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kVariance), layouts, push, "svgf variance");
@@ -73,7 +79,7 @@ SvgfPass::~SvgfPass() = default;
 
 void SvgfPass::writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image& atrousIn,
                         const vk::Image& atrousOut) {
-  set.writeStorageImage(shared::kSvgfBindingLighting, m_lighting.view());
+  set.writeStorageImage(shared::kSvgfBindingLighting, m_resources.images.lighting().view());
   set.writeStorageImage(shared::kSvgfBindingPrevColor, m_color[1 - parity].view());
   set.writeStorageImage(shared::kSvgfBindingPrevMoments, m_moments[1 - parity].view());
   set.writeStorageImage(shared::kSvgfBindingMoments, m_moments[parity].view());
@@ -85,26 +91,30 @@ void SvgfPass::writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image
   set.writeStorageImage(shared::kSvgfBindingOutput, m_output.view());
 }
 
-void SvgfPass::record(VkCommandBuffer cmd, const SvgfSettings& s) {
+void SvgfPass::record(render::FrameContext& frame) {
+  const VkCommandBuffer cmd = frame.cmd;
+  if (!m_reproject) allocate(cmd);  // made on first use: most frames never run SVGF
+  if (frame.historyCut) m_historyValid = false;
+  const auto scope = frame.timer.scope(cmd, "svgf");
+  const SvgfSettings& s = frame.settings.denoise.svgf;
   shared::SvgfConstants c{};
   c.temporalAlpha = s.temporalAlpha;
   c.momentsAlpha = s.momentsAlpha;
   c.maxHistory = std::max(1.0f, s.maxHistory);
-  c.historyValid = m_historyValid && m_gbuffer.hasPrevious() ? 1u : 0u;
+  c.historyValid = m_historyValid && m_resources.gbuffer.hasPrevious() ? 1u : 0u;
   c.depthTolerance = s.depthTolerance;
-  c.normalTolerance = std::cos(s.normalToleranceDegrees * 3.14159265358979f / 180.0f);
+  c.normalTolerance = std::cos(glm::radians(s.normalToleranceDegrees));
   c.sigmaDepth = s.sigmaDepth;
   c.normalPower = s.normalPower;
   c.sigmaLuminance = s.sigmaLuminance;
   c.spatialHistory = 4;
   const uint32_t g = shared::kDenoiseGroupSize;
-  const uint32_t gx = (m_gbuffer.width() + g - 1) / g, gy = (m_gbuffer.height() + g - 1) / g;
+  const uint32_t gx = (m_resources.width() + g - 1) / g, gy = (m_resources.height() + g - 1) / g;
   const auto& sets = m_sets[m_parity];
   auto dispatch = [&](const vk::ComputePipeline& pipeline, const vk::DescriptorSet& set) {
-    pipeline.dispatch(cmd, {m_gbuffer.currentSet(), set.set(), m_gbuffer.previousSet()}, &c, sizeof(c), gx, gy);
+    pipeline.dispatch(cmd, m_resources.sets(set.set()), &c, sizeof(c), gx, gy);
     denoiseBarrier(cmd);
   };
-  denoiseInputBarrier(cmd);
   dispatch(*m_reproject, sets[0]);
   dispatch(*m_varianceEstimate, sets[0]);
   const uint32_t levels = std::clamp(s.iterations, 1u, shared::kSvgfMaxIterations);
@@ -115,6 +125,7 @@ void SvgfPass::record(VkCommandBuffer cmd, const SvgfSettings& s) {
   }
   m_historyValid = true;
   m_parity ^= 1u;
+  frame.composited = &m_output;
 }
 
 }  // namespace restir::passes

@@ -14,37 +14,43 @@
 
 #include "passes/denoise/denoise_io.h"
 #include "passes/denoise/denoise_settings.h"
-#include "passes/gbuffer/gbuffer_pass.h"
+#include "render/pass.h"
 
 namespace restir::passes {
 
-class SvgfPass {
+class SvgfPass : public render::Pass {
  public:
-  // `lighting`: the image to filter (CompositePass::lightingImage); sized like the G-buffer.
-  SvgfPass(const vk::Context& ctx, const GBufferPass& gbuffer, const vk::Image& lighting);
-  ~SvgfPass();
+  explicit SvgfPass(const render::PassResources& resources);
+  ~SvgfPass() override;
 
-  // Records the stages (the caller places the timer scope). History is used when the previous
-  // frame was recorded with no resetHistory() since and the G-buffer has a previous frame.
-  void record(VkCommandBuffer cmd, const SvgfSettings& settings);
-  // Forget the history (camera cut): the next frame starts with history length 1.
-  void resetHistory() { m_historyValid = false; }
+  std::string_view name() const override { return "svgf"; }
+  bool enabled(const render::RendererSettings& settings) const override;
+  render::PassIo io() const override {
+    using render::Resource;
+    return {{Resource::GBuffer, Resource::PrevGBuffer, Resource::Lighting}, {Resource::Denoised}};
+  }
+  // Records the stages (timer scope "svgf"; images and pipelines are made on first use) and points
+  // FrameContext::composited at output(). History is used when the previous frame ran SVGF with no
+  // camera cut or resetHistory() since and the G-buffer has a previous frame.
+  void record(render::FrameContext& frame) override;
+  void skipped() override { m_historyValid = false; }  // a frame without SVGF: its history went stale
+  void resetHistory() override { m_historyValid = false; }
 
   // rgba32f, GENERAL layout: the denoised lighting (no emission).
   const vk::Image& output() const { return m_output; }
   // rgba32f: x the luminance variance that guided this frame's filter (after the spatial
   // estimate, before the a-trous levels), y the history length in frames.
   const vk::Image& varianceImage() const { return m_variance; }
+  bool allocated() const { return m_reproject != nullptr; }
 
  private:
   // Descriptor sets per history parity: [0] for reprojection and variance, [1 + i] for a-trous
   // level i (input and output differ per level).
   static constexpr size_t kSetsPerParity = 1 + shared::kSvgfMaxIterations;
+  void allocate(VkCommandBuffer cmd);
   void writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image& atrousIn, const vk::Image& atrousOut);
 
-  const vk::Context& m_ctx;
-  const GBufferPass& m_gbuffer;
-  const vk::Image& m_lighting;
+  render::PassResources m_resources;
   std::array<vk::Image, 2> m_color;    // colour history (level 0 output), ping-pong by parity
   std::array<vk::Image, 2> m_moments;  // mu_1, mu_2, history length, ping-pong by parity
   vk::Image m_integrated, m_depth, m_variance, m_ping, m_pong, m_output;  // m_depth: the guide (rgba32ui)

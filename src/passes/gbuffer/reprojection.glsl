@@ -1,7 +1,6 @@
 // GLSL only: finding last frame's pixels that saw the surface a pixel sees now, for the passes
 // that keep per-pixel history (SVGF's temporal accumulation, composite's reprojected
-// accumulation). The includer declares `uFrame` (FrameConstants) and binds last frame's
-// G-buffer as set 2 (GBufferPass::previousSet(), same bindings as the current one).
+// accumulation). Last frame's G-buffer is set kSetPrevGBuffer (glsl/gbuffer_access.glsl).
 //
 // A tap q of last frame is consistent when it had a surface, of the same instance, at the depth
 // the current point had from last frame's camera (relative tolerance), with a similar normal.
@@ -12,11 +11,7 @@
 #ifndef RESTIR_REPROJECTION_GLSL
 #define RESTIR_REPROJECTION_GLSL
 #include "shared/camera.h"
-#include "passes/gbuffer/gbuffer_io.h"
-
-layout(set = 2, binding = kGBufferBindingPosition, rgba32f) uniform readonly image2D uPrevPosition;
-layout(set = 2, binding = kGBufferBindingNormal, rgba32f) uniform readonly image2D uPrevNormal;
-layout(set = 2, binding = kGBufferBindingMotion, rgba32f) uniform readonly image2D uPrevMotion;
+#include "glsl/gbuffer_access.glsl"
 
 struct ReprojectionTaps {
   ivec2 pixel[9];

@@ -1,21 +1,17 @@
 // Path-tracing interface shared by the indirect pass (indirect_pass.cpp, indirect.rgen), the
-// reference pass (../reference/) and shaders/glsl/path_tracing.glsl: set 2 bindings, the
-// emitter lookup that maps a hit triangle to its light index, and the push constants.
+// reference pass (../reference/) and shaders/glsl/path_tracing.glsl: the indirect pass's
+// bindings, the emitter lookup that maps a hit triangle to its light index, and the push constants.
 #ifndef RESTIR_INDIRECT_IO_H
 #define RESTIR_INDIRECT_IO_H
 #include "shared/shared_defs.h"
 
 RT_BEGIN_NAMESPACE
 
-// Set 2 (sets 0 = scene, 1 = current G-buffer).
-RT_CONST uint kPathBindingLights = 0u;   // LightRecord[] (the direct-lighting pass's light buffer)
-RT_CONST uint kPathBindingAlias = 1u;    // AliasEntry[] (power distribution; 1 dummy entry when empty)
-RT_CONST uint kPathBindingEmitters = 2u; // uint[]: the emitter lookup below
-RT_CONST uint kPathBindingImage0 = 3u;   // indirect: the composite's lighting image (read, += indirect)
-                                         // reference: rgba32f running sum of the samples
-RT_CONST uint kPathBindingImage2 = 5u;   // indirect: the direct-lighting AOV (+= BRDF-sampled 1-reflection paths); reference: unused
-RT_CONST uint kPathBindingImage1 = 4u;   // indirect: rgba32f indirect radiance of this frame (AOV "indirect")
-                                         // reference: unused (the mean goes to the G-buffer colour target)
+// Set kSetPass of the indirect pass (the lights and the emitter lookup are in the scene set,
+// shared/bindings.h).
+RT_CONST uint kIndirectBindingLighting = 0u;  // rgba32f: the frame's lighting image (read, += indirect)
+RT_CONST uint kIndirectBindingIndirect = 1u;  // rgba32f: indirect radiance of this frame (AOV "indirect")
+RT_CONST uint kIndirectBindingDirect = 2u;    // rgba32f: the direct-lighting AOV (+= BRDF-sampled 1-reflection paths)
 
 // The emitter lookup (one uint buffer, three tables), built by buildEmitterLookup
 // (indirect_pass.cpp) from Scene::emissiveTriangles and the light list, which holds the emissive
@@ -27,15 +23,14 @@ RT_CONST uint kPathBindingImage1 = 4u;   // indirect: rgba32f indirect radiance 
 // A BRDF-sampled ray that hits an emitter finds the light's source pdf through it (for MIS).
 RT_CONST uint kNoEmitter = 0xFFFFFFFFu;
 
-// Ray payload locations (the primary payload is kPayloadPrimary = 0, gbuffer_io.h) and miss
-// shader indices: 0 = gbuffer.rmiss (bounce rays), 1 = shadow.rmiss.
-RT_CONST int kPathPayloadShadow = 1;
+// Miss shader indices (payload locations: shared/bindings.h): 0 = gbuffer.rmiss (bounce rays),
+// 1 = shadow.rmiss.
 RT_CONST uint kPathMissBounce = 0u;
 RT_CONST uint kPathMissShadow = 1u;
 
 // Push constants of both passes (<= 128 bytes).
 struct PathTracingConstants {
-  uint lightCount;        // records in kPathBindingLights (0 = no next-event estimation)
+  uint lightCount;        // records in kSceneBindingLights (0 = no next-event estimation)
   uint source;            // candidate source distribution: kSourceUniform / kSourcePower (restir_io.h)
   uint candidates;        // RIS candidates per next-event estimate (1 = plain light sampling)
   uint lobes;             // kLobe* of brdf.h

@@ -7,30 +7,33 @@
 
 #include <memory>
 
-#include "passes/indirect/indirect_pass.h"
 #include "passes/reference/reference_io.h"
+#include "render/pass.h"
 
 namespace restir::passes {
 
-class ReferencePass {
+class ReferencePass : public render::Pass {
  public:
-  ReferencePass(const vk::Context& ctx, const render::GpuScene& scene, const GBufferPass& gbuffer,
-                const DirectLightingPass& direct);
-  ~ReferencePass();
+  explicit ReferencePass(const render::PassResources& resources);
+  ~ReferencePass() override;
 
-  // Adds `samples` paths per pixel (one dispatch) with bounces from `settings` (clamp and
-  // candidates ignored); `seed` selects the random streams.
-  void record(VkCommandBuffer cmd, uint32_t samples, const IndirectSettings& settings, uint32_t lobes, uint32_t seed);
-  void reset() { m_samples = 0; }
+  std::string_view name() const override { return "reference"; }
+  bool enabled(const render::RendererSettings&) const override { return true; }
+  render::PassIo io() const override {
+    return {{render::Resource::Tlas, render::Resource::GBuffer}, {render::Resource::Color}};
+  }
+  // Adds FrameContext::referenceSamples paths per pixel (one dispatch, timer scope "reference")
+  // with the bounces of the indirect settings (clamp and candidates ignored) and the --seed
+  // streams; the pipeline and sum image are made on first use.
+  void record(render::FrameContext& frame) override;
+  void resetHistory() override { m_samples = 0; }
   uint32_t samples() const { return m_samples; }
 
  private:
-  const GBufferPass& m_gbuffer;
-  PathTracingResources m_resources;
+  render::PassResources m_resources;
   vk::Image m_sum;
   vk::DescriptorSet m_set;
   std::unique_ptr<vk::RayTracingPipeline> m_pipeline;
-  VkDescriptorSet m_sceneSet = VK_NULL_HANDLE;
   uint32_t m_samples = 0;
 };
 

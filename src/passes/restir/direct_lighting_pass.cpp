@@ -7,8 +7,10 @@
 
 #include "core/error.h"
 
+#include "frame/renderer_settings.h"
 #include "shared/brdf.h"
 #include "shared/reservoir.h"
+#include "shared/rng.h"
 
 namespace restir::passes {
 namespace {
@@ -43,31 +45,18 @@ const uint32_t kAlphaMask[] =
 
 }  // namespace
 
-DirectLightingPass::DirectLightingPass(const vk::Context& ctx, const render::GpuScene& scene, const GBufferPass& gbuffer,
-                                       const vk::Image& lighting)
-    : m_ctx(ctx), m_gbuffer(gbuffer), m_scene(scene), m_lights(scene::buildLightList(scene.scene())) {
-  // Buffers need at least one element even when the scene has no lights.
-  std::vector<shared::LightRecord> lights = m_lights.lights;
-  if (lights.empty()) lights.push_back(shared::LightRecord{});
-  std::vector<shared::AliasEntry> alias = m_lights.powerTable;
-  if (alias.empty()) alias.push_back(shared::AliasEntry{});
-  m_lightBuffer = vk::uploadBuffer(ctx, lights.data(), lights.size() * sizeof(lights[0]),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "lights");
-  m_aliasBuffer = vk::uploadBuffer(ctx, alias.data(), alias.size() * sizeof(alias[0]),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "light alias table");
-  const VkDeviceSize pixels = VkDeviceSize(gbuffer.width()) * gbuffer.height();
+DirectLightingPass::DirectLightingPass(const render::PassResources& resources) : m_resources(resources) {
+  const vk::Context& ctx = resources.ctx;
+  const VkDeviceSize pixels = VkDeviceSize(resources.width()) * resources.height();
   m_reservoirs = vk::Buffer(ctx, pixels * shared::kReservoirSlices * sizeof(shared::PackedReservoir),
                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                             vk::MemoryUsage::DeviceLocal, "reservoirs");
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  m_debug = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct debug");
-  m_direct = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct");
+  m_debug = vk::Image(ctx, resources.width(), resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct debug");
 
   const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
   m_set = vk::DescriptorSet(ctx,
                             {
-                                {shared::kLightBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
-                                {shared::kLightBindingAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
                                 {shared::kLightBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
                                 {shared::kLightBindingLighting, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
                                 {shared::kLightBindingDebug, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
@@ -75,20 +64,17 @@ DirectLightingPass::DirectLightingPass(const vk::Context& ctx, const render::Gpu
                                 {shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
                             },
                             0, "direct lighting");
-  m_set.writeBuffer(shared::kLightBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lightBuffer.handle());
-  m_set.writeBuffer(shared::kLightBindingAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_aliasBuffer.handle());
   m_set.writeBuffer(shared::kLightBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_reservoirs.handle());
-  m_set.writeStorageImage(shared::kLightBindingLighting, lighting.view());
+  m_set.writeStorageImage(shared::kLightBindingLighting, resources.images.lighting().view());
   m_set.writeStorageImage(shared::kLightBindingDebug, m_debug.view());
-  m_set.writeStorageImage(shared::kLightBindingDirect, m_direct.view());
-  // Light tiles: sized for the defaults; a larger request at record time reallocates.
+  m_set.writeStorageImage(shared::kLightBindingDirect, resources.images.direct().view());
+  // Light tiles: sized for the defaults; a larger request at record time is an error.
   m_tileCapacity = 128 * 1024;
   m_tiles = vk::Buffer(ctx, VkDeviceSize(m_tileCapacity) * sizeof(shared::PresampledLight),
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "light tiles");
   m_set.writeBuffer(shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_tiles.handle());
 
-  const std::vector<VkDescriptorSetLayout> layouts = {scene.layout(), gbuffer.setLayout(), m_set.layout(),
-                                                      gbuffer.setLayout()};
+  const std::vector<VkDescriptorSetLayout> layouts = resources.setLayouts(m_set.layout());
   auto rtPipeline = [&](vk::SpirvCode raygen, const char* name) {
     vk::RayTracingPipelineDesc desc;
     desc.name = name;
@@ -114,44 +100,26 @@ DirectLightingPass::DirectLightingPass(const vk::Context& ctx, const render::Gpu
 
 DirectLightingPass::~DirectLightingPass() = default;
 
-float DirectLightingPass::misLightBoost(const shared::DirectLightingConstants& c, const DirectLightingSettings& s) {
-  float boost = float(c.candidates);
-  if (s.spatial()) boost *= 1.0f + float(s.spatialNeighbors * std::max(1u, s.spatialIterations));
-  if (s.temporal()) boost *= 1.0f + s.temporalCap;
-  return boost;
+bool DirectLightingPass::enabled(const render::RendererSettings& settings) const {
+  return settings.direct.mode != DirectMode::Preview;
 }
 
-shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameIndex,
-                                                              const DirectLightingSettings& s) const {
+shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameIndex, const DirectLightingSettings& s,
+                                                              const render::DirectMis& mis) const {
   shared::DirectLightingConstants c{};
-  c.lightCount = uint32_t(m_lights.lights.size());
-  const bool powerAvailable = !m_lights.powerTable.empty();
-  c.candidates = std::max(1u, s.candidates);
-  c.visibilityReuse = s.visibilityReuse ? 1u : 0u;
-  c.source = s.source == LightSource::Power && powerAvailable ? shared::kSourcePower : shared::kSourceUniform;
-  switch (s.mode) {
-    case DirectMode::Uniform:
-      c.source = shared::kSourceUniform;
-      c.candidates = 1;
-      c.visibilityReuse = 0;
-      break;
-    case DirectMode::Power:
-      c.source = powerAvailable ? shared::kSourcePower : shared::kSourceUniform;
-      c.candidates = 1;
-      c.visibilityReuse = 0;
-      break;
-    case DirectMode::Ris: c.visibilityReuse = 0; break;
-    default: break;
-  }
+  c.lightCount = m_resources.scene.lights().count();
+  c.candidates = s.effectiveCandidates();
+  c.source = s.sourceDistribution(m_resources.scene.lights().hasPowerTable());
+  c.visibilityReuse = s.visibilityReuse && s.mode == DirectMode::Restir ? 1u : 0u;
   c.biasMode = s.bias == BiasMode::Unbiased ? shared::kBiasUnbiased : shared::kBiasBiased;
   c.temporalCap = s.temporalCap;
   c.depthThreshold = s.depthThreshold;
-  c.normalThresholdCos = std::cos(s.normalThresholdDegrees * 3.14159265358979f / 180.0f);
+  c.normalThresholdCos = std::cos(glm::radians(s.normalThresholdDegrees));
   c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kMaxSpatialNeighbors);
   c.spatialRadius = s.spatialRadius;
   c.lobes = s.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll;
-  c.bsdfMis = s.bsdfMis ? 1u : 0u;
-  c.misLightBoost = misLightBoost(c, s);
+  c.bsdfMis = mis.enabled ? 1u : 0u;
+  c.misLightBoost = mis.lightBoost;
   c.frameIndex = frameIndex;
   return c;
 }
@@ -162,20 +130,19 @@ void DirectLightingPass::barrier(VkCommandBuffer cmd) const {
                     VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT);
 }
 
-void DirectLightingPass::record(VkCommandBuffer cmd, render::GpuTimer& timer, uint32_t frameIndex,
-                                const DirectLightingSettings& settings) {
+void DirectLightingPass::record(render::FrameContext& frame) {
+  const VkCommandBuffer cmd = frame.cmd;
+  const DirectLightingSettings& settings = frame.settings.direct;
+  render::GpuTimer& timer = frame.timer;
   if (!m_imagesInitialised) {
-    for (const vk::Image* image : {&m_debug, &m_direct}) {
-      vk::transitionImage(cmd, image->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
-    }
+    vk::transitionImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
     m_imagesInitialised = true;
   }
-  const uint32_t w = m_gbuffer.width(), h = m_gbuffer.height();
+  const uint32_t w = m_resources.width(), h = m_resources.height();
   const uint32_t groupsX = (w + shared::kComputeGroupSize - 1) / shared::kComputeGroupSize;
   const uint32_t groupsY = (h + shared::kComputeGroupSize - 1) / shared::kComputeGroupSize;
-  const std::vector<VkDescriptorSet> sets = {m_scene.set(), m_gbuffer.currentSet(), m_set.set(),
-                                             m_gbuffer.previousSet()};
-  shared::DirectLightingConstants c = constants(frameIndex, settings);
+  const std::vector<VkDescriptorSet> sets = m_resources.sets(m_set.set());
+  shared::DirectLightingConstants c = constants(frame.frameIndex, settings, frame.directMis);
   const bool traceReuse = c.biasMode == shared::kBiasUnbiased && c.visibilityReuse != 0u;
 
   // Presampling pays off only when several candidates are drawn per pixel.
@@ -187,29 +154,29 @@ void DirectLightingPass::record(VkCommandBuffer cmd, render::GpuTimer& timer, ui
     }
     c.lightTileCount = std::max(1u, settings.lightTileCount);
     c.lightTileSize = std::max(1u, settings.lightTileSize);
-    timer.begin(cmd, "presample");
-    c.passSeed = 7;
+    const auto scope = timer.scope(cmd, "presample");
+    c.passSeed = shared::kSeedPresample;
     m_presample->dispatch(cmd, sets, &c, sizeof(c), (entries + shared::kPresampleGroupSize - 1) / shared::kPresampleGroupSize, 1);
     barrier(cmd);
-    timer.end(cmd);
   }
 
-  timer.begin(cmd, "initial");
-  c.passSeed = 1;
-  c.outputSlice = shared::kSliceInitial;
-  m_initial->trace(cmd, sets, &c, sizeof(c), w, h);
-  barrier(cmd);
-  timer.end(cmd);
+  {
+    const auto scope = timer.scope(cmd, "initial");
+    c.passSeed = shared::kSeedInitial;
+    c.outputSlice = shared::kSliceInitial;
+    m_initial->trace(cmd, sets, &c, sizeof(c), w, h);
+    barrier(cmd);
+  }
   uint32_t slice = shared::kSliceInitial;
 
   const bool temporal = settings.temporal();
   uint32_t nextHistory = slice;
   if (temporal) {
-    timer.begin(cmd, "temporal");
-    c.passSeed = 2;
+    const auto scope = timer.scope(cmd, "temporal");
+    c.passSeed = shared::kSeedTemporal;
     c.inputSlice = slice;
     c.historySlice = m_historySlice;
-    c.historyValid = m_historyValid && m_gbuffer.hasPrevious() ? 1u : 0u;
+    c.historyValid = m_historyValid && m_resources.gbuffer.hasPrevious() ? 1u : 0u;
     c.outputSlice = m_parity ? shared::kSliceTemporal1 : shared::kSliceTemporal0;
     if (traceReuse) {
       m_temporalVisibility->trace(cmd, sets, &c, sizeof(c), w, h);
@@ -217,14 +184,13 @@ void DirectLightingPass::record(VkCommandBuffer cmd, render::GpuTimer& timer, ui
       m_temporal->dispatch(cmd, sets, &c, sizeof(c), groupsX, groupsY);
     }
     barrier(cmd);
-    timer.end(cmd);
     slice = c.outputSlice;
     nextHistory = slice;
   }
   if (settings.spatial()) {
-    timer.begin(cmd, "spatial");
+    const auto scope = timer.scope(cmd, "spatial");
     for (uint32_t i = 0; i < std::max(1u, settings.spatialIterations); ++i) {
-      c.passSeed = 3 + i;
+      c.passSeed = shared::kSeedSpatial0 + i;
       c.inputSlice = slice;
       c.outputSlice = (i % 2) ? shared::kSliceSpatial1 : shared::kSliceSpatial0;
       if (traceReuse) {
@@ -235,16 +201,15 @@ void DirectLightingPass::record(VkCommandBuffer cmd, render::GpuTimer& timer, ui
       barrier(cmd);
       slice = c.outputSlice;
     }
-    timer.end(cmd);
     if (settings.spatialFeedback) nextHistory = slice;
   }
 
-  timer.begin(cmd, "shade");
-  c.passSeed = 100;
-  c.inputSlice = slice;
-  m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
-  barrier(cmd);
-  timer.end(cmd);
+  {
+    const auto scope = timer.scope(cmd, "shade");
+    c.passSeed = shared::kSeedShade;
+    c.inputSlice = slice;
+    m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
+  }
 
   m_historyValid = temporal;
   m_historySlice = nextHistory;

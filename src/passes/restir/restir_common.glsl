@@ -1,4 +1,4 @@
-// GLSL-only glue of the direct-lighting stages: bindings, G-buffer surfaces (current and
+// GLSL-only glue of the direct-lighting stages: the pass's bindings, G-buffer surfaces (current and
 // previous frame), light selection from the source distribution, the target function pHat,
 // reservoir storage and (in ray-tracing stages) shadow rays. The maths lives in shared/*.h.
 #ifndef RESTIR_COMMON_GLSL
@@ -11,35 +11,17 @@
 #include "shared/bsdf_sampling.h"
 #include "shared/reservoir.h"
 #include "shared/rng.h"
+#include "glsl/gbuffer_access.glsl"
 #include "glsl/scene_access.glsl"
 #include "passes/restir/restir_io.h"
 
-layout(set = 1, binding = kGBufferBindingFrame, scalar) uniform FrameBlock { FrameConstants uFrame; };
-layout(set = 1, binding = kGBufferBindingPosition, rgba32f) uniform readonly image2D uPosition;
-layout(set = 1, binding = kGBufferBindingNormal, rgba32f) uniform readonly image2D uNormal;
-layout(set = 1, binding = kGBufferBindingGeoNormal, rgba32f) uniform readonly image2D uGeoNormal;
-layout(set = 1, binding = kGBufferBindingAlbedo, rgba32f) uniform readonly image2D uAlbedo;
-layout(set = 1, binding = kGBufferBindingMotion, rgba32f) uniform readonly image2D uMotion;
-layout(set = 1, binding = kGBufferBindingEmission, rgba32f) uniform readonly image2D uEmission;
-
-layout(set = 3, binding = kGBufferBindingPosition, rgba32f) uniform readonly image2D uPrevPosition;
-layout(set = 3, binding = kGBufferBindingNormal, rgba32f) uniform readonly image2D uPrevNormal;
-layout(set = 3, binding = kGBufferBindingGeoNormal, rgba32f) uniform readonly image2D uPrevGeoNormal;
-layout(set = 3, binding = kGBufferBindingAlbedo, rgba32f) uniform readonly image2D uPrevAlbedo;
-
-layout(set = 2, binding = kLightBindingLights, scalar) readonly buffer LightBuffer { LightRecord lights[]; } uLights;
-layout(set = 2, binding = kLightBindingAlias, scalar) readonly buffer AliasBuffer { AliasEntry entries[]; } uAlias;
-layout(set = 2, binding = kLightBindingReservoirs, scalar) buffer ReservoirBuffer { PackedReservoir r[]; } uReservoirs;
-layout(set = 2, binding = kLightBindingLighting, rgba32f) uniform writeonly image2D uLighting;
-layout(set = 2, binding = kLightBindingDebug, rgba32f) uniform writeonly image2D uDebug;
-layout(set = 2, binding = kLightBindingDirect, rgba32f) uniform writeonly image2D uDirect;
-
-layout(set = 2, binding = kLightBindingTiles, scalar) buffer TileBuffer { PresampledLight entries[]; } uTiles;
+layout(set = kSetPass, binding = kLightBindingReservoirs, scalar) buffer ReservoirBuffer { PackedReservoir r[]; } uReservoirs;
+layout(set = kSetPass, binding = kLightBindingLighting, rgba32f) uniform writeonly image2D uLighting;
+layout(set = kSetPass, binding = kLightBindingDebug, rgba32f) uniform writeonly image2D uDebug;
+layout(set = kSetPass, binding = kLightBindingDirect, rgba32f) uniform writeonly image2D uDirect;
+layout(set = kSetPass, binding = kLightBindingTiles, scalar) buffer TileBuffer { PresampledLight entries[]; } uTiles;
 
 layout(push_constant, scalar) uniform PushBlock { DirectLightingConstants pc; };
-
-ivec2 screenSize() { return ivec2(uFrame.resolution); }
-bool inScreen(ivec2 p) { return all(greaterThanEqual(p, ivec2(0))) && all(lessThan(p, screenSize())); }
 
 // ---- Surfaces ---------------------------------------------------------------------------------
 

@@ -1,20 +1,18 @@
 // Direct-lighting (ReSTIR DI) interface shared by direct_lighting_pass.cpp and its shaders:
-// set 2 bindings, the reservoir slices, and the push constants every stage reads.
+// its bindings, the reservoir slices, and the push constants every stage reads.
 #ifndef RESTIR_DIRECT_LIGHTING_IO_H
 #define RESTIR_DIRECT_LIGHTING_IO_H
+#include "shared/bindings.h"
 #include "shared/lights.h"
 
 RT_BEGIN_NAMESPACE
 
-// Set 2: lights and reservoirs (sets 0 = scene, 1 = current G-buffer, 3 = previous G-buffer).
-RT_CONST uint kLightBindingLights = 0u;      // LightRecord[]
-RT_CONST uint kLightBindingAlias = 1u;       // AliasEntry[] (power distribution; empty table: 1 dummy entry)
-RT_CONST uint kLightBindingReservoirs = 2u;  // PackedReservoir[kReservoirSlices * pixelCount]
-RT_CONST uint kLightBindingLighting = 3u;    // rgba32f image: the frame's reflected radiance (composite_io.h); shade writes the direct part
-RT_CONST uint kLightBindingDebug = 4u;       // rgba32f image: x 1 if the chosen light is shadowed, y reservoir M, z reservoir W, w 1 if the reservoir is valid
-RT_CONST uint kLightBindingDirect = 5u;      // rgba32f image: rgb direct lighting of this frame (no emission, not accumulated)
-
-RT_CONST uint kLightBindingTiles = 6u;       // PresampledLight[lightTileCount * lightTileSize]
+// Set kSetPass (the scene, G-buffer and lights are in the shared sets, shared/bindings.h).
+RT_CONST uint kLightBindingReservoirs = 0u;  // PackedReservoir[kReservoirSlices * pixelCount]
+RT_CONST uint kLightBindingLighting = 1u;    // rgba32f image: the frame's reflected radiance (render::FrameImages); shade writes the direct part
+RT_CONST uint kLightBindingDebug = 2u;       // rgba32f image: x 1 if the chosen light is shadowed, y reservoir M, z reservoir W, w 1 if the reservoir is valid
+RT_CONST uint kLightBindingDirect = 3u;      // rgba32f image: rgb direct lighting of this frame (no emission, not accumulated)
+RT_CONST uint kLightBindingTiles = 4u;       // PresampledLight[lightTileCount * lightTileSize]
 
 // Light presampling (Wyman and Panteleev 2021, "Rearchitecting Spatiotemporal Resampling for
 // Production", sec. 4.1; RTXDI's light tiles): each frame a compute pass draws
@@ -32,9 +30,6 @@ struct PresampledLight {
 };
 RT_CONST uint kPresampleGroupSize = 256u;
 RT_CONST uint kLightTileBlock = 8u;  // pixels x pixels sharing one tile in a frame
-
-// Ray payload location of shadow rays (the primary payload is 0).
-RT_CONST int kPayloadShadow = 1;
 
 // Reservoir buffer slices (each pixelCount long).
 RT_CONST uint kSliceInitial = 0u;   // initial RIS output
@@ -57,7 +52,7 @@ RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors
 
 // Push constants of every stage (<= 128 bytes).
 struct DirectLightingConstants {
-  uint lightCount;          // records in kLightBindingLights
+  uint lightCount;          // records in kSceneBindingLights
   uint source;              // kSourceUniform / kSourcePower
   uint candidates;          // M of initial RIS (1 = a single light sample, no resampling)
   uint visibilityReuse;     // 1: initial sampling traces a shadow ray; an occluded pick gets W = 0

@@ -1,0 +1,163 @@
+// The options of the rendering front ends (render, bench, view), declared once in visit()
+// (core/settings.h). FrameSettings is everything a frame depends on: the stats/bench JSON records
+// it as `settings` and `restir render --print-settings` prints it, so either reproduces a frame.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/settings.h"
+#include "frame/aov.h"
+#include "frame/renderer_settings.h"
+
+namespace restir::app {
+
+// The scene and how it is seen: changing any of these loads the scene again.
+struct SceneOptions {
+  std::string scene = "builtin:default";
+  uint32_t lights = 0;       // builtin:many-lights emissive triangle count (0 = the scene's default)
+  std::string environment;   // "" = none; "L" (grey) or "R,G,B": constant radiance from every direction
+  int32_t camera = -1;       // glTF camera index, -1 = the first camera or one framing the scene
+  std::string cameraPath;    // a JSON keyframe file, "orbit", or "" (still)
+
+  template <typename V>
+  void visit(V& v) {
+    using settings::Apply;
+    v(scene, {"scene", "builtin:default|builtin:many-lights|builtin:plane or a .gltf/.glb file", {}, Apply::Reload});
+    v(lights, {"lights", "builtin:many-lights: number of emissive triangles (0 = its default)", {}, Apply::Reload},
+      settings::Range<uint32_t>{0, 100000000});
+    v(environment, {"environment", "Constant environment radiance from every direction: L (grey) or R,G,B; it lights "
+                                   "the scene (a light of its own) and is the background; empty = none",
+                    {}, Apply::Reload});
+    v(camera, {"camera", "glTF camera index (-1: the first camera, else one framing the scene)", {}, Apply::Reload},
+      settings::Range<int32_t>{-1, 1 << 20});
+    v(cameraPath, {"camera-path", "Camera motion: a JSON keyframe file, or 'orbit'; empty = still", {}, Apply::Reload});
+  }
+  bool operator==(const SceneOptions&) const = default;
+};
+
+// How a frame is shown (PNG output, the viewer); the renderer does not depend on it.
+struct OutputOptions {
+  render::Aov aov = render::Aov::Color;
+  float exposure = 0.0f;  // stops, for PNG output and the viewer
+
+  template <typename V>
+  void visit(V& v) {
+    v(aov, {"aov", "Buffer to write or show"}, settings::Choices<render::Aov>(render::kAovChoices));
+    v(exposure, {"exposure", "Exposure for PNG output and the viewer", "stops"}, settings::Range<float>{-64.0f, 64.0f});
+  }
+  bool operator==(const OutputOptions&) const = default;
+};
+
+struct FrameSettings {
+  SceneOptions scene;
+  render::RendererSettings renderer;
+  OutputOptions output;
+
+  template <typename V>
+  void visit(V& v) {
+    v.group("scene", "Scene", scene);
+    v.group("renderer", "Renderer", renderer);
+    v.group("output", "Output", output);
+  }
+};
+
+// Device and logging: fixed for the program's run.
+struct RunOptions {
+  std::string device;
+  bool validate = false;
+  bool quiet = false;
+
+  template <typename V>
+  void visit(V& v) {
+    using settings::Apply;
+    v(device, {"device", "Vulkan device: index or name substring (see `restir devices`)", {}, Apply::Launch});
+    v(validate, {"validate", "Enable the Khronos validation layer; validation errors fail the run", {}, Apply::Launch});
+    v(quiet, {"quiet", "Print errors only", {}, Apply::Launch});
+  }
+};
+
+// `restir render`: renders `frames` frames (or `spp` reference samples) headless and writes the last.
+struct RenderCommandOptions {
+  FrameSettings frame;
+  RunOptions run;
+  uint32_t frames = 1;
+  uint32_t spp = 64;
+  std::string out = "out/render.png";
+  std::string stats;  // JSON path, empty = none
+  bool printSettings = false;
+
+  RenderCommandOptions() {
+    frame.renderer.width = 1280;
+    frame.renderer.height = 720;
+  }
+  template <typename V>
+  void visit(V& v) {
+    using settings::Apply;
+    frame.visit(v);
+    v(frames, {"frames", "Frames to render; the last one is written", {}, Apply::Launch},
+      settings::Range<uint32_t>{1, 1000000});
+    v(spp, {"spp", "Reference mode: samples per pixel", {}, Apply::Launch}, settings::Range<uint32_t>{1, 1u << 24});
+    v(out, {"out", "Output file: .png (tone-mapped sRGB) or .exr (linear float)", {}, Apply::Launch});
+    v(stats, {"stats", "Write per-pass GPU times and the settings (JSON) to this file", {}, Apply::Launch});
+    v(printSettings, {"print-settings", "Print every setting of the frame as command-line flags and exit", {},
+                      Apply::Launch});
+    run.visit(v);
+  }
+};
+
+// `restir bench`: `warmup` frames unmeasured, then `frames` measured, per-pass statistics as JSON.
+struct BenchCommandOptions {
+  FrameSettings frame;
+  RunOptions run;
+  uint32_t frames = 100;
+  uint32_t warmup = 10;
+  std::string json = "out/bench.json";
+
+  BenchCommandOptions() {
+    frame.renderer.width = 1920;
+    frame.renderer.height = 1080;
+  }
+  template <typename V>
+  void visit(V& v) {
+    using settings::Apply;
+    frame.visit(v);
+    v(frames, {"frames", "Measured frames", {}, Apply::Launch}, settings::Range<uint32_t>{1, 1000000});
+    v(warmup, {"warmup", "Unmeasured frames first", {}, Apply::Launch}, settings::Range<uint32_t>{0, 100000});
+    v(json, {"json", "Statistics file (JSON)", {}, Apply::Launch});
+    run.visit(v);
+  }
+};
+
+// `restir view`: the interactive viewer (app/viewer/); width and height are the window's.
+struct ViewCommandOptions {
+  FrameSettings frame;
+  RunOptions run;
+  uint32_t frames = 0;     // scripted: render this many frames, then exit (0 = interactive)
+  std::string screenshot;  // after the frames: the window (PNG) and the linear output (.exr beside it)
+  std::string script;      // a file of viewer commands (viewer/script.h), run after the frames
+  bool noPanel = false;    // start with the settings panel hidden
+  bool noVsync = false;    // present without vertical sync (MAILBOX, else IMMEDIATE); V toggles it
+
+  ViewCommandOptions() {
+    frame.renderer.width = 1280;
+    frame.renderer.height = 720;
+  }
+  template <typename V>
+  void visit(V& v) {
+    using settings::Apply;
+    frame.visit(v);
+    v(frames, {"frames", "Scripted: render N frames, then exit (0 = interactive)", {}, Apply::Launch},
+      settings::Range<uint32_t>{0, 1000000});
+    v(screenshot, {"screenshot", "Scripted: then write the window to this .png and the linear output to the .exr "
+                                 "beside it", {}, Apply::Launch});
+    v(script, {"script", "Run viewer commands from this file (frame, set, key, screenshot, resize, quit)", {},
+               Apply::Launch});
+    v(noPanel, {"no-panel", "Hide the settings panel (F1 toggles it)", {}, Apply::Launch});
+    v(noVsync, {"no-vsync", "Present without waiting for vertical sync (MAILBOX or IMMEDIATE); V toggles it", {},
+                Apply::Launch});
+    run.visit(v);
+  }
+};
+
+}  // namespace restir::app

@@ -1,0 +1,35 @@
+// What `--aov` selects: the beauty image or one G-buffer or pass channel, with its names.
+#pragma once
+
+#include "core/settings.h"
+
+namespace restir::render {
+
+enum class Aov {
+  Color, Position, Albedo, Normal, GeoNormal, Roughness, Metalness, Depth, Motion, Emission,
+  Direct,      // direct lighting of the last frame (no emission, not accumulated)
+  Shadowed,    // white where the pixel's chosen light sample is occluded
+  ReservoirM,  // the final reservoir's confidence M
+  ReservoirW,  // the final reservoir's contribution weight W
+  Indirect,    // indirect lighting of the last frame (paths of 2+ reflections; not accumulated)
+  Variance,    // SVGF's luminance variance (demodulated, before the a-trous levels); black without SVGF
+  Denoised,    // the denoiser's output lighting (no emission); the raw lighting with --denoise none
+};
+
+inline constexpr settings::Choice<Aov> kAovChoices[] = {
+    {"color", Aov::Color},         {"position", Aov::Position},       {"albedo", Aov::Albedo},
+    {"normal", Aov::Normal},       {"geonormal", Aov::GeoNormal},     {"roughness", Aov::Roughness},
+    {"metalness", Aov::Metalness}, {"depth", Aov::Depth},             {"motion", Aov::Motion},
+    {"emission", Aov::Emission},   {"direct", Aov::Direct},           {"shadowed", Aov::Shadowed},
+    {"reservoir-m", Aov::ReservoirM}, {"reservoir-w", Aov::ReservoirW}, {"indirect", Aov::Indirect},
+    {"variance", Aov::Variance},   {"denoised", Aov::Denoised},
+};
+
+// AOVs that hold radiance (colour, emission, direct, indirect, denoised): PNGs and the viewer
+// tone-map them (ACES, sRGB); albedo is sRGB-encoded as it is; the rest go through displayAov.
+inline bool isRadianceAov(Aov aov) {
+  return aov == Aov::Color || aov == Aov::Emission || aov == Aov::Direct || aov == Aov::Indirect ||
+         aov == Aov::Denoised;
+}
+
+}  // namespace restir::render

@@ -1,0 +1,129 @@
+// The Renderer: the frame as a list of passes (src/passes/*, render/pass.h) over the resources
+// it owns (the GPU scene with its lights, the G-buffer, the shared frame images), recorded in
+// order with a barrier between passes and GPU timestamps inside each. Headless and viewer front
+// ends both drive it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "frame/aov.h"
+#include "frame/renderer_settings.h"
+#include "core/stats.h"
+#include "passes/composite/composite_pass.h"
+#include "passes/denoise/bilateral_pass.h"
+#include "passes/denoise/svgf_pass.h"
+#include "passes/gbuffer/gbuffer_pass.h"
+#include "passes/indirect/indirect_pass.h"
+#include "passes/reference/reference_pass.h"
+#include "passes/restir/direct_lighting_pass.h"
+#include "render/gbuffer.h"
+#include "render/gpu_scene.h"
+#include "render/gpu_timer.h"
+#include "render/pass.h"
+#include "scene/scene.h"
+
+namespace restir::render {
+
+struct FrameInput {
+  scene::Camera camera;
+  scene::Camera prevCamera;  // the camera of the frame before (equal to camera on the first frame)
+  float frame = 0.0f;        // animation time, in frames
+  uint32_t frameIndex = 0;   // counts rendered frames
+};
+
+shared::CameraData toCameraData(const scene::Camera& camera, uint32_t width, uint32_t height);
+
+// A pass of the frame with what it declares, as Renderer::frameGraph() lists them.
+struct FramePassInfo {
+  std::string name;
+  PassIo io;
+};
+
+class Renderer {
+ public:
+  Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings);
+  ~Renderer();
+
+  // Changes settings that need no new resources (everything but width and height, which
+  // need a new Renderer); restarts accumulation.
+  void applySettings(const RendererSettings& settings);
+
+  // Records, submits and waits for one frame; timings are appended to timings().
+  void render(const FrameInput& input);
+  // Reference mode: adds `samples` paths per pixel to the running mean in the colour target (a
+  // camera different from the last call's restarts it). render() calls it with referenceBatchSize().
+  void renderReference(const FrameInput& input, uint32_t samples);
+  uint32_t referenceSamples() const { return m_reference.samples(); }
+  uint32_t referenceBatchSize() const;
+
+  // Copies an AOV to the CPU: raw values (EXR); `displayAov` maps it for PNG viewing.
+  ImageF readback(Aov aov) const;
+  // The raw contents of one G-buffer target (all four channels as shared/bindings.h defines them).
+  ImageF readbackTarget(GBufferTarget target) const;
+  // Any rgba32f image the renderer owns (GENERAL layout), as it is.
+  ImageF readbackImage(const vk::Image& image) const;
+
+  // The beauty image (rgba32f storage image, GENERAL layout between frames): what a viewer
+  // presents. Valid until the Renderer is destroyed.
+  const vk::Image& outputImage() const { return m_gbuffer.target(GBufferTarget::Color); }
+
+  // The real-time frame (`reference` false) or the reference frame, in recording order: each
+  // pass's name and declared reads and writes. Checked at construction: a pass reads only what
+  // an earlier pass of its frame wrote, or last frame's history.
+  std::vector<FramePassInfo> frameGraph(bool reference = false) const;
+
+  const std::vector<PassTiming>& timings() const { return m_timer.history(); }
+  void clearTimings() { m_timer.clearHistory(); }
+  const GpuScene& gpuScene() const { return m_scene; }
+  const passes::SvgfPass* svgfPass() const { return m_svgf.allocated() ? &m_svgf : nullptr; }  // null until SVGF first runs
+  // The accumulation image of the last accumulating frame (rgb mean, a frames of history).
+  const vk::Image& accumulationImage() const { return m_composite.accumulationImage(); }
+  uint32_t accumulatedFrames() const { return m_composite.accumulatedFrames(); }
+  // Drops the temporal history (denoiser, accumulation) before the next frame: a camera cut the
+  // front end knows of; jumps beyond DenoiseSettings::cutDistance / cutAngleDegrees are detected anyway.
+  void resetHistory() { m_resetHistory = true; }
+  const RendererSettings& settings() const { return m_settings; }
+
+ private:
+  // Records `passes` (those enabled) into m_cmd after the G-buffer's frame began, each followed
+  // by a barrier, then submits, waits and collects the timestamps.
+  void recordAndSubmit(const std::vector<Pass*>& passes, FrameContext& frame, const shared::FrameConstants& constants);
+  // Whether the camera jumped (DenoiseSettings::cutDistance / cutAngleDegrees) between frames.
+  bool cameraCut(const shared::CameraData& previous, const shared::CameraData& current) const;
+  shared::FrameConstants frameConstants(const FrameInput& input, bool jitter) const;
+  std::vector<FramePassInfo> describe(const std::vector<Pass*>& passes) const;
+
+  const vk::Context& m_ctx;
+  RendererSettings m_settings;
+  GpuScene m_scene;
+  GpuTimer m_timer;
+  GBuffer m_gbuffer;
+  FrameImages m_images;
+  PassResources m_resources;
+  std::unique_ptr<Pass> m_sceneUpdate;  // the TLAS rebuild, timer scope "tlas"
+  passes::GBufferPass m_gbufferPass;
+  passes::DirectLightingPass m_direct;
+  passes::IndirectPass m_indirect;
+  passes::BilateralPass m_bilateral;
+  passes::SvgfPass m_svgf;
+  passes::CompositePass m_composite;
+  passes::ReferencePass m_reference;
+  std::vector<Pass*> m_realtimeFrame;   // the real-time frame, in order
+  std::vector<Pass*> m_referenceFrame;  // the reference frame, in order
+  bool m_resetHistory = false;
+  float m_sceneDiagonal = 1.0f;  // of the scene's bounds: DenoiseSettings::cutDistance's unit
+  shared::CameraData m_lastCamera{};  // to detect camera changes
+  bool m_rendered = false;
+  VkCommandPool m_pool = VK_NULL_HANDLE;
+  VkCommandBuffer m_cmd = VK_NULL_HANDLE;
+  VkFence m_fence = VK_NULL_HANDLE;
+};
+
+// Maps a raw AOV to a viewable image (normals to 0.5 n + 0.5, depth normalised by its maximum,
+// motion as 0.5 + offset / 16 px, scalars as grey).
+ImageF displayAov(Aov aov, const ImageF& raw);
+
+}  // namespace restir::render

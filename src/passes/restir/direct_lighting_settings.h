@@ -1,0 +1,139 @@
+// ReSTIR direct-lighting settings (RendererSettings::direct): every field declared once in
+// visit() with its flag name, help, unit and range (core/settings.h).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include "core/settings.h"
+#include "passes/restir/restir_io.h"
+#include "shared/rng.h"
+
+namespace restir::passes {
+
+enum class DirectMode {
+  Preview,  // no lighting: the G-buffer's headlight preview
+  Uniform,  // one light sample, lights chosen uniformly (f / p)
+  Power,    // one light sample, lights chosen by power
+  Ris,      // RIS over `candidates` samples, no reuse
+  Restir,   // RIS + reuse (`reuse`)
+};
+enum class ReuseMode { None, Temporal, Spatial, Spatiotemporal };
+enum class LightSource { Uniform, Power };
+enum class BiasMode { Biased, Unbiased };
+enum class LightTiles { Off, On, Auto };
+
+inline constexpr settings::Choice<DirectMode> kDirectModeChoices[] = {{"preview", DirectMode::Preview},
+                                                                       {"uniform", DirectMode::Uniform},
+                                                                       {"power", DirectMode::Power},
+                                                                       {"ris", DirectMode::Ris},
+                                                                       {"restir", DirectMode::Restir}};
+inline constexpr settings::Choice<ReuseMode> kReuseModeChoices[] = {{"none", ReuseMode::None},
+                                                                     {"temporal", ReuseMode::Temporal},
+                                                                     {"spatial", ReuseMode::Spatial},
+                                                                     {"spatiotemporal", ReuseMode::Spatiotemporal}};
+inline constexpr settings::Choice<LightSource> kLightSourceChoices[] = {{"uniform", LightSource::Uniform},
+                                                                         {"power", LightSource::Power}};
+inline constexpr settings::Choice<BiasMode> kBiasModeChoices[] = {{"biased", BiasMode::Biased},
+                                                                   {"unbiased", BiasMode::Unbiased}};
+inline constexpr settings::Choice<LightTiles> kLightTilesChoices[] = {
+    {"auto", LightTiles::Auto}, {"on", LightTiles::On}, {"off", LightTiles::Off}};
+
+struct DirectLightingSettings {
+  DirectMode mode = DirectMode::Restir;
+  ReuseMode reuse = ReuseMode::Spatiotemporal;
+  LightSource source = LightSource::Power;  // candidate distribution of ris / restir
+  BiasMode bias = BiasMode::Biased;
+  uint32_t candidates = 32;                 // M of initial sampling
+  bool visibilityReuse = true;              // shadow ray on the initial pick (restir only)
+  float temporalCap = 20.0f;                // history M <= temporalCap x current M
+  float depthThreshold = 0.1f;              // relative depth difference for reuse (0.1 = 10 %)
+  float normalThresholdDegrees = 25.0f;     // normal difference for reuse
+  uint32_t spatialNeighbors = 5;            // k, at most kMaxSpatialNeighbors
+  float spatialRadius = 32.0f;              // pixels
+  uint32_t spatialIterations = 1;
+  bool spatialFeedback = false;             // feed the spatial output into next frame's history
+  bool lambertOnly = false;                 // diffuse lobe only, in target and shading (indirect paths too)
+  LightTiles lightTiles = LightTiles::Auto;  // presample candidates into light tiles (restir_io.h)
+  uint32_t lightTileCount = 128;            // tiles per frame
+  uint32_t lightTileSize = 1024;            // lights per tile
+
+  bool operator==(const DirectLightingSettings&) const = default;
+
+  template <typename V>
+  void visit(V& v) {
+    using settings::Range;
+    v(mode, {"direct", "Direct lighting: preview (no lighting), uniform / power (one light sample), ris (RIS, no "
+                       "reuse), restir (RIS + reuse)"},
+      settings::Choices<DirectMode>(kDirectModeChoices));
+    v(reuse, {"reuse", "ReSTIR reuse"}, settings::Choices<ReuseMode>(kReuseModeChoices));
+    v(source, {"light-source", "Candidate distribution of ris/restir"}, settings::Choices<LightSource>(kLightSourceChoices));
+    v(bias, {"bias", "Reservoir combination: biased (1/M weights) or unbiased (balance heuristic in temporal, 1/Z in "
+                     "spatial reuse; with a shadow ray per input when --visibility-reuse is on)"},
+      settings::Choices<BiasMode>(kBiasModeChoices));
+    v(candidates, {"candidates", "Initial RIS candidates per pixel (M)"}, Range<uint32_t>{1, 1024});
+    v(visibilityReuse, {"visibility-reuse", "Shadow ray on the initial pick, occluded picks get W = 0 (restir only)"});
+    v(temporalCap, {"temporal-cap", "History M is capped at this times the current M", "x M"}, Range<float>{0.0f, 1e6f});
+    v(depthThreshold, {"depth-threshold", "Reuse: maximum relative depth difference (0.1 = 10 %)"},
+      Range<float>{0.0f, 1e6f});
+    v(normalThresholdDegrees, {"normal-threshold", "Reuse: maximum normal difference", "degrees"},
+      Range<float>{0.0f, 180.0f});
+    v(spatialNeighbors, {"spatial-neighbors", "Spatial reuse: neighbours per iteration (k)"},
+      Range<uint32_t>{0, shared::kMaxSpatialNeighbors});
+    v(spatialRadius, {"spatial-radius", "Spatial reuse: radius of the neighbour disk", "px"}, Range<float>{0.0f, 4096.0f});
+    v(spatialIterations, {"spatial-iterations", "Spatial reuse: iterations"}, Range<uint32_t>{1, kMaxSpatialIterations});
+    v(spatialFeedback, {"spatial-feedback", "Feed the spatial output into next frame's temporal history"});
+    v(lambertOnly, {"lambert", "Diffuse lobe only, in direct and indirect lighting (analytic comparisons with "
+                               "Lambertian references)"});
+    v(lightTiles, {"light-tiles", "Presample candidates into light tiles each frame (coherent light reads; "
+                                  "restir_io.h); auto: only when the lights outnumber the tile entries"},
+      settings::Choices<LightTiles>(kLightTilesChoices));
+    v(lightTileCount, {"light-tile-count", "Light tiles per frame (count x size <= 131072)"}, Range<uint32_t>{1, 1024});
+    v(lightTileSize, {"light-tile-size", "Lights per tile (count x size <= 131072)"}, Range<uint32_t>{1, 131072});
+  }
+
+  static constexpr uint32_t kMaxSpatialIterations = 8;
+  static_assert(kMaxSpatialIterations <= shared::kMaxSeedSpatialIterations &&
+                    shared::kSeedSpatial0 + shared::kMaxSeedSpatialIterations <= shared::kSeedPresample,
+                "every spatial iteration needs a random stream of its own (shared/rng.h)");
+
+  // Auto presamples only when the lights outnumber the tile entries: below that the whole light
+  // buffer is as cache-friendly as the tiles, and on the H100 tiles made `initial` slower at
+  // 1k-100k lights and faster at 1M-3.4M (docs/performance.md).
+  bool useLightTiles(uint32_t lightCount) const {
+    if (lightTiles == LightTiles::Auto) return lightCount > lightTileCount * lightTileSize;
+    return lightTiles == LightTiles::On;
+  }
+
+  bool temporal() const {
+    return mode == DirectMode::Restir && (reuse == ReuseMode::Temporal || reuse == ReuseMode::Spatiotemporal);
+  }
+  bool spatial() const {
+    return mode == DirectMode::Restir && (reuse == ReuseMode::Spatial || reuse == ReuseMode::Spatiotemporal);
+  }
+  // The candidate source distribution (kSource*): uniform mode draws uniformly, power mode and
+  // `source` power by power when some light has power.
+  uint32_t sourceDistribution(bool powerAvailable) const {
+    if (mode == DirectMode::Uniform) return shared::kSourceUniform;
+    const bool power = mode == DirectMode::Power || source == LightSource::Power;
+    return power && powerAvailable ? shared::kSourcePower : shared::kSourceUniform;
+  }
+  // The candidates one pixel's initial RIS draws (the light-sampling modes draw one).
+  uint32_t effectiveCandidates() const {
+    return mode == DirectMode::Uniform || mode == DirectMode::Power ? 1u : std::max(1u, candidates);
+  }
+  // The factor on the source density in the MIS weights of shade.rgen and of the indirect pass's
+  // first bounce: how many candidates a final sample stands for (M initial candidates,
+  // x (1 + k x iterations) with spatial reuse, x (1 + temporal cap) with temporal reuse). RIS and
+  // reuse make the sample's density far better than the source's, so the source pdf alone would
+  // hand diffuse surfaces to the noisy BRDF rays; any deterministic weights that sum to one keep
+  // the estimate unbiased.
+  float misLightBoost() const {
+    float boost = float(effectiveCandidates());
+    if (spatial()) boost *= 1.0f + float(spatialNeighbors * std::max(1u, spatialIterations));
+    if (temporal()) boost *= 1.0f + temporalCap;
+    return boost;
+  }
+};
+
+}  // namespace restir::passes

@@ -1,0 +1,45 @@
+// Shared frame images and the set lists of the pass interface (pass.h).
+#include "render/pass.h"
+
+namespace restir::render {
+
+const char* resourceName(Resource r) {
+  switch (r) {
+    case Resource::Tlas: return "tlas";
+    case Resource::GBuffer: return "gbuffer";
+    case Resource::PrevGBuffer: return "previous gbuffer";
+    case Resource::Lighting: return "lighting";
+    case Resource::DirectAov: return "direct";
+    case Resource::IndirectAov: return "indirect";
+    case Resource::Denoised: return "denoised";
+    case Resource::Color: return "color";
+  }
+  return "?";
+}
+
+FrameImages::FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height) {
+  const VkImageUsageFlags usage =
+      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  m_lighting = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "lighting");
+  m_direct = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct");
+  m_indirect = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "indirect");
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    for (const vk::Image* i : {&m_lighting, &m_direct, &m_indirect}) {
+      vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+    }
+  });
+}
+
+std::vector<VkDescriptorSetLayout> PassResources::setLayouts(VkDescriptorSetLayout pass) const {
+  std::vector<VkDescriptorSetLayout> layouts = {scene.layout(), gbuffer.setLayout(), gbuffer.setLayout()};
+  if (pass != VK_NULL_HANDLE) layouts.push_back(pass);
+  return layouts;
+}
+
+std::vector<VkDescriptorSet> PassResources::sets(VkDescriptorSet pass) const {
+  std::vector<VkDescriptorSet> sets = {scene.set(), gbuffer.currentSet(), gbuffer.previousSet()};
+  if (pass != VK_NULL_HANDLE) sets.push_back(pass);
+  return sets;
+}
+
+}  // namespace restir::render
