@@ -19,7 +19,8 @@ gtest_discover_tests(restir_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS un
 # Khronos validation layer on.
 file(GLOB RESTIR_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 add_executable(restir_gpu_tests ${RESTIR_GPU_TESTS})
-target_link_libraries(restir_gpu_tests PRIVATE restir_lib GTest::gtest GTest::gtest_main)
+# restir_viewer: the settings test reaches the command line and the viewer script (no window).
+target_link_libraries(restir_gpu_tests PRIVATE restir_viewer GTest::gtest GTest::gtest_main)
 target_compile_options(restir_gpu_tests PRIVATE ${RESTIR_WARNINGS})
 target_include_directories(restir_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(restir_gpu_tests PRIVATE

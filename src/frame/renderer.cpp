@@ -88,9 +88,11 @@ void passBarrier(VkCommandBuffer cmd) {
                         VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR);
 }
 
-// A frame list is consistent when each pass reads only what an earlier pass of the list writes
+}  // namespace
+
+// A frame is consistent when each pass reads only what an earlier pass of the list writes
 // (or history, never written during a frame).
-void checkOrder(const std::vector<FramePassInfo>& frame) {
+void checkFrameOrder(const std::vector<FramePassInfo>& frame) {
   std::vector<Resource> written;
   for (const FramePassInfo& pass : frame) {
     for (Resource r : pass.io.reads) {
@@ -104,8 +106,6 @@ void checkOrder(const std::vector<FramePassInfo>& frame) {
     written.insert(written.end(), pass.io.writes.begin(), pass.io.writes.end());
   }
 }
-
-}  // namespace
 
 Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings)
     : m_ctx(ctx),
@@ -126,8 +126,8 @@ Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const Rend
   // The frames, in recording order.
   m_realtimeFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_direct, &m_indirect, &m_bilateral, &m_svgf, &m_composite};
   m_referenceFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_reference};
-  checkOrder(frameGraph(false));
-  checkOrder(frameGraph(true));
+  checkFrameOrder(frameGraph(false));
+  checkFrameOrder(frameGraph(true));
 
   const auto bounds = scene.bounds();
   m_sceneDiagonal = bounds.valid() ? glm::length(bounds.extent()) : 1.0f;

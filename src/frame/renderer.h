@@ -42,6 +42,11 @@ struct FramePassInfo {
   PassIo io;
 };
 
+// Throws restir::Error naming the pass when a pass reads a resource no earlier pass of the frame
+// wrote (last frame's G-buffer is history and always readable; the denoised image is read only
+// when a denoiser ran before).
+void checkFrameOrder(const std::vector<FramePassInfo>& frame);
+
 class Renderer {
  public:
   Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings);

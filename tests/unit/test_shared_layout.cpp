@@ -7,7 +7,13 @@
 #include <cstddef>
 #include <type_traits>
 
+#include "app/viewer/present_io.h"
+#include "passes/composite/composite_io.h"
+#include "passes/denoise/denoise_io.h"
 #include "passes/gbuffer/gbuffer_io.h"
+#include "passes/indirect/indirect_io.h"
+#include "passes/restir/restir_io.h"
+#include "shared/bindings.h"
 #include "shared/alias_table.h"
 #include "shared/camera.h"
 #include "shared/lights.h"
@@ -148,6 +154,38 @@ TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
   RESTIR_EXPECT_OFFSET(PrimaryPayload, barycentrics, 16);
   RESTIR_EXPECT_OFFSET(PrimaryPayload, frontFacing, 24);
   RESTIR_EXPECT_OFFSET(PrimaryPayload, pad, 28);
+}
+
+// A push-constant block fits the Vulkan minimum (128 bytes) and, all of its members being 4-byte
+// scalars, has no padding: its last member ends the struct and the size counts the members.
+#define RESTIR_EXPECT_PUSH_CONSTANTS(T, last, members)                                                     \
+  static_assert(std::is_standard_layout_v<T>, #T);                                                        \
+  static_assert(sizeof(T) <= kMaxPushConstantBytes, #T " exceeds the push-constant limit");              \
+  static_assert(offsetof(T, last) + 4 == sizeof(T) && sizeof(T) == 4 * (members), #T " has padding");  \
+  EXPECT_LE(sizeof(T), size_t(kMaxPushConstantBytes)) << #T
+
+TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
+  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, misLightBoost, 21);
+  RESTIR_EXPECT_PUSH_CONSTANTS(PathTracingConstants, directMisBoost, 14);
+  RESTIR_EXPECT_PUSH_CONSTANTS(CompositeConstants, pad1, 8);
+  RESTIR_EXPECT_PUSH_CONSTANTS(BilateralConstants, pad2, 8);
+  RESTIR_EXPECT_PUSH_CONSTANTS(SvgfConstants, spatialHistory, 12);
+  RESTIR_EXPECT_PUSH_CONSTANTS(PresentConstants, pad, 4);
+}
+
+TEST(SharedLayout, PresampledLightIs128Bytes) {
+  RESTIR_EXPECT_SIZE(PresampledLight, 128);
+  RESTIR_EXPECT_OFFSET(PresampledLight, lightIndex, sizeof(LightRecord));
+  RESTIR_EXPECT_OFFSET(PresampledLight, sourcePdf, sizeof(LightRecord) + 4);
+}
+
+// The set numbers every pipeline uses (shared/bindings.h), and the bindless textures as the
+// scene set's last binding (a variable-count binding must be last).
+TEST(SharedLayout, DescriptorSetsAreNumberedInOneOrder) {
+  static_assert(kSetScene == 0u && kSetGBuffer == 1u && kSetPrevGBuffer == 2u && kSetPass == 3u && kSetCount == 4u);
+  static_assert(kSceneBindingTextures > kSceneBindingEmitters && kSceneBindingTextures > kSceneBindingLights);
+  static_assert(kGBufferBindingColor == kGBufferBindingPosition + kGBufferTargetCount - 1u);
+  EXPECT_EQ(kSetPass + 1u, kSetCount);
 }
 
 }  // namespace

@@ -329,5 +329,22 @@ TEST_F(XvfbTest, ResizeRendersAtTheNewSize) {
   EXPECT_EQ(viewExr.rgba, readExr((dir / "render.exr").string()).rgba);
 }
 
+// `set NAME VALUE` reaches every setting by its command-line name: a scene setting loads the
+// scene again (a new Renderer from frame 0, clock reset as in ResizeRendersAtTheNewSize), and a
+// renderer setting applies live; the output is what `restir render` gives with the same flags.
+TEST_F(XvfbTest, ScriptSetReloadsTheSceneAndAppliesLiveSettings) {
+  const fs::path dir = tempDir();
+  const fs::path script = dir / "set.txt";
+  std::ofstream(script) << "frame 1\nset scene builtin:plane\nset environment 0.5,0.7,1\nset direct ris\n"
+                           "set candidates 4\nset time 0\nframe 2\nscreenshot " << (dir / "plane.png").string() << "\n";
+  const RunResult r = view(size() + " --no-panel --script " + script.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const RunResult ref = runCommand(std::string(RESTIR_BINARY) + " render --quiet --frames 2" + size() +
+                                   " --scene builtin:plane --environment 0.5,0.7,1 --direct ris --candidates 4 --out " +
+                                   (dir / "render.exr").string());
+  ASSERT_EQ(ref.exitCode, 0) << ref.output;
+  EXPECT_EQ(readExr((dir / "plane.exr").string()).rgba, readExr((dir / "render.exr").string()).rgba);
+}
+
 }  // namespace
 }  // namespace restir::test

@@ -9,6 +9,7 @@
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
 
+#include "app/settings_io.h"
 #include "app/viewer/settings_panel.h"
 #include "core/error.h"
 
@@ -99,6 +100,15 @@ std::vector<ScriptCommand> parseScript(const std::string& path) {
   std::stringstream text;
   text << file.rdbuf();
   return parseScriptText(text.str(), path);
+}
+
+void setFromText(ViewerSettings& settings, const std::string& name, const std::string& value) {
+  NamedSetter setter(name, value);
+  settings.visit(setter);
+  if (!setter.found) {
+    throw Error(fmt::format("set: unknown setting '{}' (any command-line setting of `restir view`, e.g. candidates, "
+                            "aov, exposure, or a viewer control: vsync, panel, play, time, camera-speed)", name), 2);
+  }
 }
 
 }  // namespace restir::app

@@ -10,7 +10,6 @@
 #include <imgui.h>
 
 #include "app/viewer/panel_layout.h"
-#include "app/settings_io.h"
 #include "core/error.h"
 
 namespace restir::app {
@@ -204,15 +203,6 @@ PanelActions drawSettingsPanel(ViewerSettings& settings, const PanelInfo& info) 
   }
   ImGui::End();
   return actions;
-}
-
-void setFromText(ViewerSettings& settings, const std::string& name, const std::string& value) {
-  NamedSetter setter(name, value);
-  settings.visit(setter);
-  if (!setter.found) {
-    throw Error(fmt::format("set: unknown setting '{}' (any command-line setting of `restir view`, e.g. candidates, "
-                            "aov, exposure, or a viewer control: vsync, panel, play, time, camera-speed)", name), 2);
-  }
 }
 
 }  // namespace restir::app

@@ -88,7 +88,7 @@ struct PanelInfo {
 // (ranges as declared), the scene and device facts, camera actions and the timing graphs.
 PanelActions drawSettingsPanel(ViewerSettings& settings, const PanelInfo& info);
 
-// A script's `set NAME VALUE`, NAME any setting's name (as on the command line, e.g. `set
+// A script's `set NAME VALUE` (script.cpp), NAME any setting's name (as on the command line, e.g. `set
 // candidates 8`, `set aov normal`, `set time 12`, `set vsync off`). Throws restir::Error (exit
 // code 2) naming the problem: an unknown name, or a value the command line would reject.
 void setFromText(ViewerSettings& settings, const std::string& name, const std::string& value);

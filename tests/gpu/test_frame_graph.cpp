@@ -1,0 +1,49 @@
+// FrameGraph.*: the Renderer's frames are lists of passes in an order where every pass reads only
+// what an earlier pass of its frame wrote (render/pass.h declarations), and the checker catches
+// an order that breaks it.
+#include "gpu_test_util.h"
+#include "scene/loader.h"
+
+namespace restir::test {
+namespace {
+
+using render::FramePassInfo;
+using render::Resource;
+
+std::vector<std::string> names(const std::vector<FramePassInfo>& frame) {
+  std::vector<std::string> n;
+  for (const auto& p : frame) n.push_back(p.name);
+  return n;
+}
+
+TEST(FrameGraph, FramesListTheirPassesInRecordingOrder) {
+  const scene::Scene s = scene::loadScene("builtin:plane");
+  render::RendererSettings rs;
+  rs.width = 8;
+  rs.height = 8;
+  render::Renderer r(gpuContext(), s, rs);
+  EXPECT_EQ(names(r.frameGraph(false)), (std::vector<std::string>{"tlas", "gbuffer", "direct lighting", "indirect",
+                                                                  "bilateral", "svgf", "composite"}));
+  EXPECT_EQ(names(r.frameGraph(true)), (std::vector<std::string>{"tlas", "gbuffer", "reference"}));
+  EXPECT_NO_THROW(render::checkFrameOrder(r.frameGraph(false)));
+  EXPECT_NO_THROW(render::checkFrameOrder(r.frameGraph(true)));
+}
+
+TEST(FrameGraph, ReadingBeforeAnyWriteIsAnError) {
+  const scene::Scene s = scene::loadScene("builtin:plane");
+  render::RendererSettings rs;
+  rs.width = 8;
+  rs.height = 8;
+  render::Renderer r(gpuContext(), s, rs);
+  std::vector<FramePassInfo> frame = r.frameGraph(false);
+  std::swap(frame[2], frame[3]);  // indirect (reads lighting) before direct lighting (writes it)
+  EXPECT_THROW(render::checkFrameOrder(frame), Error);
+  const std::vector<FramePassInfo> history = {{"a", {{Resource::PrevGBuffer}, {Resource::Color}}}};
+  EXPECT_NO_THROW(render::checkFrameOrder(history));  // last frame's G-buffer is always readable
+  const std::vector<FramePassInfo> early = {{"b", {{Resource::GBuffer}, {Resource::Color}}},
+                                            {"c", {{}, {Resource::GBuffer}}}};
+  EXPECT_THROW(render::checkFrameOrder(early), Error);
+}
+
+}  // namespace
+}  // namespace restir::test
