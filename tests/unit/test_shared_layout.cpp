@@ -10,6 +10,7 @@
 #include "passes/gbuffer/gbuffer_io.h"
 #include "shared/alias_table.h"
 #include "shared/camera.h"
+#include "shared/environment.h"
 #include "shared/lights.h"
 #include "shared/reservoir.h"
 #include "shared/scene_types.h"
@@ -102,6 +103,16 @@ TEST(SharedLayout, AliasEntryIs16Bytes) {
   RESTIR_EXPECT_OFFSET(AliasEntry, alias, 4);
   RESTIR_EXPECT_OFFSET(AliasEntry, pdf, 8);
   RESTIR_EXPECT_OFFSET(AliasEntry, pad, 12);
+}
+
+TEST(SharedLayout, EnvironmentMapInfoIs32Bytes) {
+  RESTIR_EXPECT_SIZE(EnvironmentMapInfo, 32);
+  RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, averageRadiance, 0);
+  RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, intensity, 12);
+  RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, width, 16);
+  RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, height, 20);
+  RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, rotationCos, 24);
+  RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, rotationSin, 28);
 }
 
 TEST(SharedLayout, PackedReservoirIs24Bytes) {
