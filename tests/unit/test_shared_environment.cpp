@@ -325,20 +325,25 @@ TEST(SharedEnvironment, SamplingPassesChiSquaredAgainstPdf) {
 }
 
 TEST(SharedEnvironment, PdfIntegratesToOneOverTheSphere) {
-  EnvironmentMap map(64, 32, awkwardMap(64, 32, 23), "awkward");
-  map.setRotationDegrees(140.0f);
-  std::mt19937 gen(29);
-  const int n = 2000000;
-  double sum = 0.0, sumSq = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const vec3 d = sampleUniformSphere(vec2(uniform01(gen), uniform01(gen)));
-    const double f = double(map.pdf(d)) * 4.0 * kPiD;  // pdf / (1 / 4 pi)
-    sum += f;
-    sumSq += f * f;
+  // A peaked map with zeros (large variance) and a smooth sky without a sun (a tight check).
+  EnvironmentMap awkward(64, 32, awkwardMap(64, 32, 23), "awkward");
+  awkward.setRotationDegrees(140.0f);
+  EnvironmentMap sky(96, 48, restir::test::rasterizeMap(96, 48, restir::test::SkyWithSun{}), "sky");
+  sky.setRotationDegrees(-30.0f);
+  for (const EnvironmentMap* map : {&awkward, &sky}) {
+    std::mt19937 gen(29);
+    const int n = 2000000;
+    double sum = 0.0, sumSq = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const vec3 d = sampleUniformSphere(vec2(uniform01(gen), uniform01(gen)));
+      const double f = double(map->pdf(d)) * 4.0 * kPiD;  // pdf / (1 / 4 pi)
+      sum += f;
+      sumSq += f * f;
+    }
+    const double mean = sum / n, stderrMean = std::sqrt((sumSq / n - mean * mean) / n);
+    EXPECT_NEAR(mean, 1.0, 4.5 * stderrMean) << map->name() << ": standard error " << stderrMean;
+    std::printf("[ integral ] %s: pdf over the sphere %.5f +- %.5f\n", map->name().c_str(), mean, stderrMean);
   }
-  const double mean = sum / n, stderrMean = std::sqrt((sumSq / n - mean * mean) / n);
-  EXPECT_NEAR(mean, 1.0, 4.5 * stderrMean) << "standard error " << stderrMean;
-  std::printf("[ integral ] pdf over the sphere: %.5f +- %.5f\n", mean, stderrMean);
 }
 
 TEST(SharedEnvironment, SampleDensityEqualsPdfOfTheDirection) {
