@@ -35,7 +35,7 @@ float environmentAtan2(float y, float x) { return atan(y, x); }
 // texel (x, y) at index y * width + x) and the alias table (one AliasEntry per texel, same index).
 struct EnvironmentMapInfo {
   vec3 averageRadiance;  // (1 / 4 pi) x the integral of the stored radiance over the sphere
-                         // (W m^-2 sr^-1, before `intensity`): the power for light selection
+                         // (W m^-2 sr^-1, before `intensity`): light selection's power comes from it
   float intensity;       // scale applied to the stored radiance (--environment-intensity)
   uint width;            // texels; the alias table has width x height entries
   uint height;
@@ -142,18 +142,19 @@ RT_FN vec3 environmentBilinearRadiance(EnvironmentMapInfo e, EnvironmentBilinear
 
 // The alias-table bucket (a texel index) for two uniform random numbers: column from u.x, row
 // from u.y. Each bucket then has probability 1 / (width height) to within one part in
-// 2^24 / max(width, height) with 24-bit random numbers (exactly for power-of-two sizes); one
-// number for all width x height buckets would leave buckets unreachable past 2^24 texels and
-// off by up to 1 / (2^24 / (width height)) below.
+// 2^24 / max(width, height) with 24-bit random numbers (exactly for power-of-two sizes). One
+// number for all width x height buckets would leave buckets unreachable past 2^24 texels, and
+// below that give each bucket the floor or the ceiling of 2^24 / (width height) of the 2^24
+// values: 3 or 4 for a 3000 x 1500 map, probabilities 25 % apart.
 RT_FN uint environmentAliasBucket(EnvironmentMapInfo e, vec2 u) {
   return aliasBucket(u.y, e.height) * e.width + aliasBucket(u.x, e.width);
 }
 
 // Map coordinates uniform in solid angle within `texel`, from two uniform random numbers: the
 // azimuth linear in u.x across the column, cos(theta) linear in u.y across the row's band
-// (u = (0, 0) is the texel's top left corner). Rows are measured
-// from the nearer pole (t = 1 - cos of the angle from that pole = 2 sin^2(angle / 2)), so the
-// inversion theta = 2 asin(sqrt(t / 2)) keeps its precision in the polar rows.
+// (u = (0, 0) is the texel's top left corner). Rows are measured from the nearer pole
+// (t = 1 - cos of the angle from that pole = 2 sin^2(angle / 2)), so the inversion
+// angle = 2 asin(sqrt(t / 2)) keeps its precision in the polar rows.
 RT_FN vec2 environmentUvInTexel(EnvironmentMapInfo e, uint texel, vec2 u) {
   uint x = texel % e.width;
   uint y = texel / e.width;
