@@ -25,6 +25,7 @@ RT_CONST uint kSeedSpatial0 = 3u;   // spatial reuse iteration i uses kSeedSpati
 RT_CONST uint kMaxSeedSpatialIterations = 8u;  // ... for i < this (DirectLightingSettings::kMaxSpatialIterations)
 RT_CONST uint kSeedPresample = 11u;  // light presampling (after the spatial range)
 RT_CONST uint kSeedShade = 100u;     // shading
+RT_CONST uint kSeedTraceOnly = 200u; // bare traces (bench --trace-only)
 RT_CONST uint kSeedIndirect = 0x1d1ec7u;   // the indirect pass: pcgHash(--seed + this)
 RT_CONST uint kSeedReference = 0x5eedu;    // the reference pass: pcgHash(--seed + this)
 

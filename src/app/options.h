@@ -113,6 +113,7 @@ struct BenchCommandOptions {
   uint32_t frames = 100;
   uint32_t warmup = 10;
   std::string json = "out/bench.json";
+  bool traceLimits = false;  // also measure the bare traces (meta.trace_limits)
 
   BenchCommandOptions() {
     frame.renderer.width = 1920;
@@ -125,6 +126,8 @@ struct BenchCommandOptions {
     v(frames, {"frames", "Measured frames", {}, Apply::Launch}, settings::Range<uint32_t>{1, 1000000});
     v(warmup, {"warmup", "Unmeasured frames first", {}, Apply::Launch}, settings::Range<uint32_t>{0, 100000});
     v(json, {"json", "Statistics file (JSON)", {}, Apply::Launch});
+    v(traceLimits, {"trace-limits", "Then trace each kind of bare ray (--trace-only primary, shadow, random) as many "
+                                    "frames: their rays per second in meta.trace_limits", {}, Apply::Launch});
     run.visit(v);
   }
 };

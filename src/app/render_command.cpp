@@ -83,6 +83,35 @@ void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, cons
             seconds > 0.0 ? done / seconds : 0.0);
 }
 
+// bench --trace-limits: after the measured frames, each kind of bare trace (--trace-only) over the
+// same scene and camera, `frames` frames each after a short warm-up: its median time, the rays
+// it traced (pixels with output x > 0) and the rays per second.
+nlohmann::json traceLimits(render::Renderer& renderer, const Setup& setup, const BenchCommandOptions& options) {
+  nlohmann::json limits = nlohmann::json::object();
+  render::RendererSettings rs = options.frame.renderer;
+  for (const auto& [name, mode] : {std::pair{"primary", passes::TraceOnly::Primary},
+                                   std::pair{"shadow", passes::TraceOnly::Shadow},
+                                   std::pair{"random", passes::TraceOnly::Random}}) {
+    rs.traceOnly = mode;
+    renderer.applySettings(rs);
+    for (uint32_t f = 0; f < 5; ++f) renderFrame(renderer, setup, options.warmup + options.frames + f);
+    renderer.clearTimings();
+    for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, options.warmup + options.frames + 5 + f);
+    double ms = 0.0;
+    for (const auto& t : renderer.timings()) {
+      if (t.name == std::string("trace-") + name) ms = median(t.milliseconds);
+    }
+    const ImageF traced = renderer.readbackImage(renderer.traceOnlyImage());
+    double rays = 0.0;
+    for (size_t p = 0; p < size_t(traced.width) * traced.height; ++p) rays += traced.rgba[p * 4] > 0.0f ? 1.0 : 0.0;
+    limits[name] = {{"rays", rays}, {"median_ms", ms}, {"grays_per_s", ms > 0.0 ? rays / (ms * 1e6) : 0.0}};
+  }
+  rs.traceOnly = passes::TraceOnly::Off;
+  renderer.applySettings(rs);
+  renderer.clearTimings();
+  return limits;
+}
+
 }  // namespace
 
 int runRender(const RenderCommandOptions& options) {
@@ -138,7 +167,9 @@ int runBench(const BenchCommandOptions& options) {
   for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, options.warmup + f);
   nlohmann::json meta = statsMeta(options.frame, options.frames, setup, ctx, renderer);
   meta["warmup_frames"] = options.warmup;
-  writeStatsJson(options.json, meta, renderer.timings());
+  const std::vector<PassTiming> timings = renderer.timings();
+  if (options.traceLimits) meta["trace_limits"] = traceLimits(renderer, setup, options);
+  writeStatsJson(options.json, meta, timings);
   if (options.run.quiet) {
     checkValidation(ctx);
     return 0;
@@ -147,9 +178,15 @@ int runBench(const BenchCommandOptions& options) {
               rs.height, ctx.deviceInfo().name.c_str(),
               static_cast<unsigned long long>(renderer.gpuScene().stats().triangles),
               renderer.gpuScene().stats().blasBuildMs);
-  for (const auto& p : renderer.timings()) {
+  for (const auto& p : timings) {
     std::printf("  %-12s median %8.4f ms  p90 %8.4f ms  (%zu frames)\n", p.name.c_str(), median(p.milliseconds),
                 percentile(p.milliseconds, 90.0), p.milliseconds.size());
+  }
+  if (options.traceLimits) {
+    for (const auto& [kind, limit] : meta["trace_limits"].items()) {
+      std::printf("  bare %-7s %10.0f rays  median %8.4f ms  %10.2f Mrays/s\n", kind.c_str(), limit["rays"].get<double>(),
+                  limit["median_ms"].get<double>(), limit["grays_per_s"].get<double>() * 1e3);
+    }
   }
   checkValidation(ctx);
   return 0;

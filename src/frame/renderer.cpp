@@ -122,12 +122,13 @@ Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const Rend
       m_bilateral(m_resources),
       m_svgf(m_resources),
       m_composite(m_resources),
-      m_reference(m_resources) {
+      m_reference(m_resources),
+      m_traceOnly(m_resources) {
   // The frames, in recording order.
   m_realtimeFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_direct, &m_indirect, &m_bilateral, &m_svgf, &m_composite};
   m_referenceFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_reference};
-  checkFrameOrder(frameGraph(false));
-  checkFrameOrder(frameGraph(true));
+  m_traceFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_traceOnly};
+  for (Frame f : {Frame::Realtime, Frame::Reference, Frame::TraceOnly}) checkFrameOrder(frameGraph(f));
 
   const auto bounds = scene.bounds();
   m_sceneDiagonal = bounds.valid() ? glm::length(bounds.extent()) : 1.0f;
@@ -156,8 +157,8 @@ std::vector<FramePassInfo> Renderer::describe(const std::vector<Pass*>& passes) 
   return infos;
 }
 
-std::vector<FramePassInfo> Renderer::frameGraph(bool reference) const {
-  return describe(reference ? m_referenceFrame : m_realtimeFrame);
+std::vector<FramePassInfo> Renderer::frameGraph(Frame frame) const {
+  return describe(frame == Frame::Reference ? m_referenceFrame : frame == Frame::TraceOnly ? m_traceFrame : m_realtimeFrame);
 }
 
 bool Renderer::cameraCut(const shared::CameraData& previous, const shared::CameraData& current) const {
@@ -235,7 +236,7 @@ void Renderer::render(const FrameInput& input) {
                                : shared::kInvalidLight;
   frame.directMis.lightBoost = m_settings.direct.misLightBoost();
 
-  recordAndSubmit(m_realtimeFrame, frame, constants);
+  recordAndSubmit(m_settings.traceOnly != passes::TraceOnly::Off ? m_traceFrame : m_realtimeFrame, frame, constants);
   m_lastCamera = constants.camera;
   m_rendered = true;
 }

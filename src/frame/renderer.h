@@ -19,6 +19,7 @@
 #include "passes/indirect/indirect_pass.h"
 #include "passes/reference/reference_pass.h"
 #include "passes/restir/direct_lighting_pass.h"
+#include "passes/trace_only/trace_only_pass.h"
 #include "render/gbuffer.h"
 #include "render/gpu_scene.h"
 #include "render/gpu_timer.h"
@@ -75,10 +76,13 @@ class Renderer {
   // presents. Valid until the Renderer is destroyed.
   const vk::Image& outputImage() const { return m_gbuffer.target(GBufferTarget::Color); }
 
-  // The real-time frame (`reference` false) or the reference frame, in recording order: each
-  // pass's name and declared reads and writes. Checked at construction: a pass reads only what
-  // an earlier pass of its frame wrote, or last frame's history.
-  std::vector<FramePassInfo> frameGraph(bool reference = false) const;
+  enum class Frame { Realtime, Reference, TraceOnly };
+  // A frame's passes in recording order: each pass's name and declared reads and writes.
+  // Checked at construction: a pass reads only what an earlier pass of its frame wrote, or last
+  // frame's history.
+  std::vector<FramePassInfo> frameGraph(Frame frame = Frame::Realtime) const;
+  // --trace-only: the bare-trace pass's output (x > 0 where a ray was traced).
+  const vk::Image& traceOnlyImage() const { return m_traceOnly.output(); }
 
   const std::vector<PassTiming>& timings() const { return m_timer.history(); }
   void clearTimings() { m_timer.clearHistory(); }
@@ -116,8 +120,10 @@ class Renderer {
   passes::SvgfPass m_svgf;
   passes::CompositePass m_composite;
   passes::ReferencePass m_reference;
+  passes::TraceOnlyPass m_traceOnly;
   std::vector<Pass*> m_realtimeFrame;   // the real-time frame, in order
   std::vector<Pass*> m_referenceFrame;  // the reference frame, in order
+  std::vector<Pass*> m_traceFrame;      // --trace-only: the bare traces
   bool m_resetHistory = false;
   float m_sceneDiagonal = 1.0f;  // of the scene's bounds: DenoiseSettings::cutDistance's unit
   shared::CameraData m_lastCamera{};  // to detect camera changes

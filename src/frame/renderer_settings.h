@@ -8,6 +8,7 @@
 #include "passes/denoise/denoise_settings.h"
 #include "passes/indirect/indirect_settings.h"
 #include "passes/restir/direct_lighting_settings.h"
+#include "passes/trace_only/trace_only_settings.h"
 
 namespace restir::render {
 
@@ -27,6 +28,7 @@ struct RendererSettings {
                                // (0 = none; the frame weight settles at 1 - historyWeight)
   RenderMode mode = RenderMode::Realtime;
   uint32_t seed = 0;  // hashed into the path tracers' random streams
+  passes::TraceOnly traceOnly = passes::TraceOnly::Off;  // bare traces instead of lighting (bench limits)
   passes::DirectLightingSettings direct;
   passes::IndirectSettings indirect;  // paths of 2 .. indirect.bounces reflections (also the reference's bounces)
   passes::DenoiseSettings denoise;    // filter of the lighting image before composite
@@ -50,6 +52,9 @@ struct RendererSettings {
       Range<float>{0.0f, 0.99f});
     v(seed, {"seed", "Seed of the path tracers' random streams (same seed, same image)"},
       Range<uint32_t>{0, UINT32_MAX});
+    v(traceOnly, {"trace-only", "Trace only bare rays of one kind after the G-buffer (no lighting), to measure what "
+                                "the hardware does with this scene: primary, shadow or random (bounce) rays"},
+      settings::Choices<passes::TraceOnly>(passes::kTraceOnlyChoices));
     v.group("direct", "Direct lighting (ReSTIR)", direct);
     v.group("indirect", "Indirect lighting", indirect);
     v.group("denoise", "Denoise", denoise);

@@ -22,11 +22,14 @@ TEST(FrameGraph, FramesListTheirPassesInRecordingOrder) {
   rs.width = 8;
   rs.height = 8;
   render::Renderer r(gpuContext(), s, rs);
-  EXPECT_EQ(names(r.frameGraph(false)), (std::vector<std::string>{"tlas", "gbuffer", "direct lighting", "indirect",
+  using Frame = render::Renderer::Frame;
+  EXPECT_EQ(names(r.frameGraph(Frame::Realtime)), (std::vector<std::string>{"tlas", "gbuffer", "direct lighting", "indirect",
                                                                   "bilateral", "svgf", "composite"}));
-  EXPECT_EQ(names(r.frameGraph(true)), (std::vector<std::string>{"tlas", "gbuffer", "reference"}));
-  EXPECT_NO_THROW(render::checkFrameOrder(r.frameGraph(false)));
-  EXPECT_NO_THROW(render::checkFrameOrder(r.frameGraph(true)));
+  EXPECT_EQ(names(r.frameGraph(Frame::Reference)), (std::vector<std::string>{"tlas", "gbuffer", "reference"}));
+  EXPECT_EQ(names(r.frameGraph(Frame::TraceOnly)), (std::vector<std::string>{"tlas", "gbuffer", "trace-only"}));
+  for (Frame f : {Frame::Realtime, Frame::Reference, Frame::TraceOnly}) {
+    EXPECT_NO_THROW(render::checkFrameOrder(r.frameGraph(f)));
+  }
 }
 
 TEST(FrameGraph, ReadingBeforeAnyWriteIsAnError) {
@@ -35,7 +38,7 @@ TEST(FrameGraph, ReadingBeforeAnyWriteIsAnError) {
   rs.width = 8;
   rs.height = 8;
   render::Renderer r(gpuContext(), s, rs);
-  std::vector<FramePassInfo> frame = r.frameGraph(false);
+  std::vector<FramePassInfo> frame = r.frameGraph(render::Renderer::Frame::Realtime);
   std::swap(frame[2], frame[3]);  // indirect (reads lighting) before direct lighting (writes it)
   EXPECT_THROW(render::checkFrameOrder(frame), Error);
   const std::vector<FramePassInfo> history = {{"a", {{Resource::PrevGBuffer}, {Resource::Color}}}};
