@@ -32,6 +32,20 @@ void renderFrame(render::Renderer& renderer, const Setup& setup, uint32_t f) {
   renderer.render(input);
 }
 
+// GPU memory by category now and at its peak (vk/memory.h), and the frame resources: everything
+// but the scene's geometry and acceleration structures.
+nlohmann::json memoryJson(const vk::MemoryTracker& m) {
+  nlohmann::json current = nlohmann::json::object(), peak = nlohmann::json::object();
+  for (size_t c = 0; c < size_t(vk::MemoryCategory::Count); ++c) {
+    current[vk::memoryCategoryName(vk::MemoryCategory(c))] = m.current[c];
+    peak[vk::memoryCategoryName(vk::MemoryCategory(c))] = m.peak[c];
+  }
+  const uint64_t scene = m.current[size_t(vk::MemoryCategory::SceneGeometry)] +
+                         m.current[size_t(vk::MemoryCategory::AccelerationStructures)];
+  return {{"bytes", current}, {"peak_bytes", peak}, {"total_bytes", m.total}, {"peak_total_bytes", m.peakTotal},
+          {"frame_resources_bytes", m.total - scene}};
+}
+
 // Facts of the run (scene statistics, device) and `settings`, every value the frame was made with.
 nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setup& setup, const vk::Context& ctx,
                          const render::Renderer& renderer) {
@@ -57,6 +71,7 @@ nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setu
       {"reference_samples", renderer.referenceSamples()},
       {"reference_batch", renderer.referenceBatchSize()},
       {"settings", settingsJson(frame)},
+      {"memory", memoryJson(ctx.memory())},
   };
 }
 

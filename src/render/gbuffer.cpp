@@ -13,6 +13,7 @@ const char* kTargetNames[] = {"gbuffer position", "gbuffer normal", "gbuffer geo
 }  // namespace
 
 GBuffer::GBuffer(const vk::Context& ctx, uint32_t width, uint32_t height) : m_width(width), m_height(height) {
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::GBuffer);
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
                                   VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
   for (size_t s = 0; s < 2; ++s) {

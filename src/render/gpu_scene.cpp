@@ -39,6 +39,7 @@ VkTransformMatrixKHR toVk(const glm::mat4& m) {
 }  // namespace
 
 GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ctx), m_scene(scene) {
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::SceneGeometry);
   // ---- Geometry: all primitives in one vertex and one index buffer -------------------------
   uint64_t vertexCount = 0, indexCount = 0;
   for (const auto& mesh : scene.meshes) {
@@ -120,7 +121,10 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
   m_geometries = vk::uploadBuffer(ctx, records.data(), records.size() * sizeof(GeometryRecord),
                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "geometry records");
 
-  vk::BlasBuildResult blas = vk::buildBlases(ctx, blasInputs, /*compact=*/true);
+  vk::BlasBuildResult blas = [&] {
+    const vk::MemoryScope accel(ctx, vk::MemoryCategory::AccelerationStructures);
+    return vk::buildBlases(ctx, blasInputs, /*compact=*/true);
+  }();
   m_stats.blasBuildMs = blas.buildMilliseconds;
   m_stats.blasCompactMs = blas.compactMilliseconds;
   m_stats.blasBytes = blas.sizeAfterCompaction;
@@ -215,8 +219,14 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
   }
   m_instances = vk::Buffer(ctx, std::max<size_t>(m_tlasInstances.size(), 1) * sizeof(InstanceRecord),
                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload, "instance records");
-  m_tlas = std::make_unique<vk::Tlas>(ctx, uint32_t(m_tlasInstances.size()));
-  m_lights = std::make_unique<GpuLights>(ctx, scene, m_tlasInstances);
+  {
+    const vk::MemoryScope accel(ctx, vk::MemoryCategory::AccelerationStructures);
+    m_tlas = std::make_unique<vk::Tlas>(ctx, uint32_t(m_tlasInstances.size()));
+  }
+  {
+    const vk::MemoryScope lights(ctx, vk::MemoryCategory::Lights);
+    m_lights = std::make_unique<GpuLights>(ctx, scene, m_tlasInstances);
+  }
 
   // ---- The scene set ----------------------------------------------------------------------------
   const VkShaderStageFlags rayStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |

@@ -18,6 +18,7 @@ const char* resourceName(Resource r) {
 }
 
 FrameImages::FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height) {
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
   const VkImageUsageFlags usage =
       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
   m_lighting = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "lighting");

@@ -10,6 +10,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include "vk/memory.h"
+
 namespace restir::vk {
 
 struct ContextOptions {
@@ -82,6 +84,9 @@ class Context {
 
   void setName(uint64_t handle, VkObjectType type, const std::string& name) const;
 
+  // What every Buffer and Image of this context holds, by category (vk/memory.h).
+  MemoryTracker& memory() const { return m_memory; }
+
  private:
   void destroy();
   static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
@@ -102,6 +107,7 @@ class Context {
   VkPhysicalDeviceAccelerationStructurePropertiesKHR m_asProperties{};
   ExtensionFunctions m_ext;
   DeviceInfo m_info;
+  mutable MemoryTracker m_memory;
   bool m_validation = false;
   bool m_printValidation = true;
   std::atomic<uint32_t> m_validationErrors{0};

@@ -68,6 +68,9 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device(), m_buffer, &req);
     m_memory = allocate(ctx, req, memory, deviceAddress, name);
+    m_category = ctx.memory().scope;
+    m_bytes = req.size;
+    ctx.memory().add(m_category, m_bytes);
     check(vkBindBufferMemory(ctx.device(), m_buffer, m_memory, 0), "vkBindBufferMemory");
     if (memory != MemoryUsage::DeviceLocal) {
       check(vkMapMemory(ctx.device(), m_memory, 0, VK_WHOLE_SIZE, 0, &m_mapped), "vkMapMemory");
@@ -92,6 +95,8 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
   if (this != &other) {
     release();
     m_ctx = std::exchange(other.m_ctx, nullptr);
+    m_category = other.m_category;
+    m_bytes = std::exchange(other.m_bytes, 0);
     m_buffer = std::exchange(other.m_buffer, VK_NULL_HANDLE);
     m_memory = std::exchange(other.m_memory, VK_NULL_HANDLE);
     m_size = std::exchange(other.m_size, 0);
@@ -103,6 +108,8 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
 
 void Buffer::release() {
   if (!m_ctx) return;
+  if (m_bytes) m_ctx->memory().remove(m_category, m_bytes);
+  m_bytes = 0;
   if (m_buffer) vkDestroyBuffer(m_ctx->device(), m_buffer, nullptr);
   if (m_memory) vkFreeMemory(m_ctx->device(), m_memory, nullptr);
   m_buffer = VK_NULL_HANDLE;
@@ -115,6 +122,7 @@ Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkB
                     const std::string& name) {
   Buffer buffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::DeviceLocal, name);
   if (size == 0) return buffer;
+  const MemoryScope transient(ctx, MemoryCategory::Other);
   Buffer staging(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::Upload, name + " (staging)");
   std::memcpy(staging.mapped(), data, size);
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
@@ -143,6 +151,9 @@ Image::Image(const Context& ctx, uint32_t width, uint32_t height, VkFormat forma
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device(), m_image, &req);
     m_memory = allocate(ctx, req, MemoryUsage::DeviceLocal, false, name);
+    m_category = ctx.memory().scope;
+    m_bytes = req.size;
+    ctx.memory().add(m_category, m_bytes);
     check(vkBindImageMemory(ctx.device(), m_image, m_memory, 0), "vkBindImageMemory");
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = m_image;
@@ -165,6 +176,8 @@ Image& Image::operator=(Image&& other) noexcept {
   if (this != &other) {
     release();
     m_ctx = std::exchange(other.m_ctx, nullptr);
+    m_category = other.m_category;
+    m_bytes = std::exchange(other.m_bytes, 0);
     m_image = std::exchange(other.m_image, VK_NULL_HANDLE);
     m_view = std::exchange(other.m_view, VK_NULL_HANDLE);
     m_memory = std::exchange(other.m_memory, VK_NULL_HANDLE);
@@ -177,6 +190,8 @@ Image& Image::operator=(Image&& other) noexcept {
 
 void Image::release() {
   if (!m_ctx) return;
+  if (m_bytes) m_ctx->memory().remove(m_category, m_bytes);
+  m_bytes = 0;
   if (m_view) vkDestroyImageView(m_ctx->device(), m_view, nullptr);
   if (m_image) vkDestroyImage(m_ctx->device(), m_image, nullptr);
   if (m_memory) vkFreeMemory(m_ctx->device(), m_memory, nullptr);
@@ -206,6 +221,21 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkAccessF
   barrier.srcAccessMask = srcAccess;
   barrier.dstAccessMask = dstAccess;
   vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+}
+
+const char* memoryCategoryName(MemoryCategory c) {
+  switch (c) {
+    case MemoryCategory::SceneGeometry: return "scene_geometry";
+    case MemoryCategory::AccelerationStructures: return "acceleration_structures";
+    case MemoryCategory::Lights: return "lights";
+    case MemoryCategory::GBuffer: return "gbuffer";
+    case MemoryCategory::FrameImages: return "frame_images";
+    case MemoryCategory::Reservoirs: return "reservoirs";
+    case MemoryCategory::Denoiser: return "denoiser";
+    case MemoryCategory::Other: return "other";
+    case MemoryCategory::Count: break;
+  }
+  return "?";
 }
 
 }  // namespace restir::vk

@@ -37,6 +37,8 @@ class Buffer {
  private:
   void release();
   const Context* m_ctx = nullptr;
+  MemoryCategory m_category = MemoryCategory::Other;  // where m_bytes are counted (Context::memory)
+  VkDeviceSize m_bytes = 0;                           // the allocation's size
   VkBuffer m_buffer = VK_NULL_HANDLE;
   VkDeviceMemory m_memory = VK_NULL_HANDLE;
   VkDeviceSize m_size = 0;
@@ -68,11 +70,28 @@ class Image {
  private:
   void release();
   const Context* m_ctx = nullptr;
+  MemoryCategory m_category = MemoryCategory::Other;  // where m_bytes are counted (Context::memory)
+  VkDeviceSize m_bytes = 0;                           // the allocation's size
   VkImage m_image = VK_NULL_HANDLE;
   VkImageView m_view = VK_NULL_HANDLE;
   VkDeviceMemory m_memory = VK_NULL_HANDLE;
   VkFormat m_format = VK_FORMAT_UNDEFINED;
   uint32_t m_width = 0, m_height = 0;
+};
+
+// Sets the category new allocations of `ctx` are counted under for its lifetime (vk/memory.h).
+class MemoryScope {
+ public:
+  MemoryScope(const Context& ctx, MemoryCategory category) : m_ctx(ctx), m_outer(ctx.memory().scope) {
+    ctx.memory().scope = category;
+  }
+  ~MemoryScope() { m_ctx.memory().scope = m_outer; }
+  MemoryScope(const MemoryScope&) = delete;
+  MemoryScope& operator=(const MemoryScope&) = delete;
+
+ private:
+  const Context& m_ctx;
+  MemoryCategory m_outer;
 };
 
 // A whole-image layout transition with a full memory dependency (simple and correct; restir's

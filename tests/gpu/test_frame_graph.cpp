@@ -48,5 +48,30 @@ TEST(FrameGraph, ReadingBeforeAnyWriteIsAnError) {
   EXPECT_THROW(render::checkFrameOrder(early), Error);
 }
 
+// Every allocation is counted under its category while it lives (vk/memory.h): a Renderer's
+// G-buffer holds at least its 13 rgba32f targets, the categories sum to the total, and
+// destroying the Renderer gives back everything it allocated.
+TEST(FrameGraph, MemoryIsCountedByCategory) {
+  const scene::Scene s = scene::loadScene("builtin:plane");
+  render::RendererSettings rs;
+  rs.width = 16;
+  rs.height = 8;
+  const vk::MemoryTracker before = gpuContext().memory();
+  {
+    render::Renderer r(gpuContext(), s, rs);
+    const vk::MemoryTracker& m = gpuContext().memory();
+    auto bytes = [&](vk::MemoryCategory c) { return m.current[size_t(c)] - before.current[size_t(c)]; };
+    EXPECT_GE(bytes(vk::MemoryCategory::GBuffer), uint64_t(13 * 16 * 8 * 16));
+    EXPECT_GE(bytes(vk::MemoryCategory::Reservoirs), uint64_t(shared::kReservoirSlices * 16 * 8 * 24));
+    EXPECT_GT(bytes(vk::MemoryCategory::SceneGeometry), 0u);
+    EXPECT_GT(bytes(vk::MemoryCategory::AccelerationStructures), 0u);
+    uint64_t sum = 0;
+    for (uint64_t c : m.current) sum += c;
+    EXPECT_EQ(sum, m.total);
+    EXPECT_GE(m.peakTotal, m.total);
+  }
+  EXPECT_EQ(gpuContext().memory().total, before.total);
+}
+
 }  // namespace
 }  // namespace restir::test

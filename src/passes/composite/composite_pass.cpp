@@ -17,6 +17,7 @@ const uint32_t kComposite[] =
 
 CompositePass::CompositePass(const render::PassResources& resources) : m_resources(resources) {
   const vk::Context& ctx = resources.ctx;
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   for (uint32_t i = 0; i < 2; ++i) {
     m_accum[i] = vk::Image(ctx, resources.width(), resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage,

@@ -31,6 +31,7 @@ bool BilateralPass::enabled(const render::RendererSettings& settings) const {
 void BilateralPass::record(render::FrameContext& frame) {
   if (!m_pipeline) {  // made on first use: most frames never denoise this way
     const vk::Context& ctx = m_resources.ctx;
+    const vk::MemoryScope memory(ctx, vk::MemoryCategory::Denoiser);
     const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     m_output = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage,
                          "bilateral");

@@ -30,6 +30,7 @@ bool SvgfPass::enabled(const render::RendererSettings& settings) const {
 
 void SvgfPass::allocate(VkCommandBuffer cmd) {
   const vk::Context& ctx = m_resources.ctx;
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::Denoiser);
   const render::GBuffer& gbuffer = m_resources.gbuffer;
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   auto image = [&](const char* name) {

@@ -21,6 +21,7 @@ ReferencePass::~ReferencePass() = default;
 void ReferencePass::record(render::FrameContext& frame) {
   if (!m_pipeline) {  // made on first use: real-time renderers never need it
     const vk::Context& ctx = m_resources.ctx;
+    const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
     m_sum = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT,
                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "reference sum");
     vk::transitionImage(frame.cmd, m_sum.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);

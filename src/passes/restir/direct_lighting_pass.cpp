@@ -47,6 +47,7 @@ const uint32_t kAlphaMask[] =
 
 DirectLightingPass::DirectLightingPass(const render::PassResources& resources) : m_resources(resources) {
   const vk::Context& ctx = resources.ctx;
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::Reservoirs);
   const VkDeviceSize pixels = VkDeviceSize(resources.width()) * resources.height();
   m_reservoirs = vk::Buffer(ctx, pixels * shared::kReservoirSlices * sizeof(shared::PackedReservoir),
                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,

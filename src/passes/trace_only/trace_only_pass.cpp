@@ -29,6 +29,7 @@ bool TraceOnlyPass::enabled(const render::RendererSettings& settings) const {
 void TraceOnlyPass::record(render::FrameContext& frame) {
   if (!m_pipeline) {
     const vk::Context& ctx = m_resources.ctx;
+    const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
     m_output = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT,
                          VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "trace-only");
     vk::transitionImage(frame.cmd, m_output.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
