@@ -27,6 +27,7 @@ struct RenderOptions {
   std::string device;
   bool validate = false;
   uint32_t lights = 0;     // builtin:many-lights emissive triangle count (0 = default)
+  bool allowOutsideUris = false;  // --allow-outside-uris: scene URIs may leave the scene's folder
   bool jitter = false;
   bool quiet = false;
   passes::DirectLightingSettings direct;

@@ -1,4 +1,5 @@
 // restir: command line. `restir render` (the default), `restir bench`, `restir view`, `restir devices`, `restir compare`.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -26,6 +27,9 @@ constexpr const char* kDescription =
 
 int main(int argc, char** argv) {
   using namespace restir;
+  // Past a file-size limit (ulimit -f) write() then fails with EFBIG, which the writers report,
+  // instead of SIGXFSZ killing the process with a partial file left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App cli(kDescription, "restir");
   cli.require_subcommand(0, 1);
 
@@ -49,6 +53,8 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--device", render.device, "Vulkan device: index or name substring (see `restir devices`)");
   renderCmd->add_flag("--validate", render.validate, "Enable the Khronos validation layer; validation errors fail the run");
   renderCmd->add_option("--lights", render.lights, "builtin:many-lights: number of emissive triangles");
+  renderCmd->add_flag("--allow-outside-uris", render.allowOutsideUris,
+                  "Let the scene's buffer and image URIs name files outside its folder");
   renderCmd->add_flag("--jitter", render.jitter, "Jitter primary rays within each pixel (R2 sequence)");
   renderCmd->add_flag("--quiet", render.quiet, "Print errors only");
   app::addLightingOptions(renderCmd, render);
@@ -67,6 +73,8 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--warmup", bench.warmup, "Unmeasured frames first")->capture_default_str()->check(CLI::Range(0u, 100000u));
   benchCmd->add_option("--json", bench.json, "Statistics file (JSON)")->capture_default_str();
   benchCmd->add_option("--lights", bench.render.lights, "builtin:many-lights: number of emissive triangles");
+  benchCmd->add_flag("--allow-outside-uris", bench.render.allowOutsideUris,
+                  "Let the scene's buffer and image URIs name files outside its folder");
   benchCmd->add_option("--camera", bench.render.camera, "glTF camera index");
   benchCmd->add_option("--camera-path", bench.render.cameraPath, "Camera motion: a JSON keyframe file, or 'orbit'");
   benchCmd->add_option("--device", bench.render.device, "Vulkan device: index or name substring");
@@ -86,6 +94,8 @@ int main(int argc, char** argv) {
   viewCmd->add_option("--height", view.render.height, "Window height")->capture_default_str()->check(CLI::Range(1u, 16384u));
   viewCmd->add_option("--camera", view.render.camera, "glTF camera index");
   viewCmd->add_option("--camera-path", view.render.cameraPath, "Camera motion: a JSON keyframe file, or 'orbit'");
+  viewCmd->add_flag("--allow-outside-uris", view.render.allowOutsideUris,
+                  "Let the scene's buffer and image URIs name files outside its folder");
   viewCmd->add_option("--device", view.render.device, "Vulkan device: index or name substring");
   viewCmd->add_flag("--validate", view.render.validate, "Enable the Khronos validation layer; errors fail the run");
   viewCmd->add_option("--lights", view.render.lights, "builtin:many-lights: number of emissive triangles");

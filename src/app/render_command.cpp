@@ -14,6 +14,7 @@
 #include "core/log.h"
 #include "core/metrics.h"
 #include "core/progress.h"
+#include "core/safe_file.h"
 #include "core/stats.h"
 #include "render/renderer.h"
 #include "vk/context.h"
@@ -127,6 +128,9 @@ int runRender(const RenderOptions& options) {
   if (ext != ".png" && ext != ".exr") {
     throw Error(fmt::format("--out {}: the file must end in .png or .exr", options.out), 2);
   }
+  // Unwritable outputs fail now, not after the frames are rendered.
+  checkWritable(options.out);
+  if (!options.stats.empty()) checkWritable(options.stats);
   Setup setup = loadSetup(options);
   vk::Context ctx(contextOptions(options));
   log::info("device: {} ({})", ctx.deviceInfo().name, ctx.deviceInfo().driver);
@@ -163,6 +167,7 @@ int runBench(const BenchOptions& options) {
   const RenderOptions& ro = options.render;
   log::setVerbosity(ro.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
   checkOutputs(ro);
+  checkWritable(options.json);
   Setup setup = loadSetup(ro);
   vk::Context ctx(contextOptions(ro));
   render::Renderer renderer(ctx, setup.scene, rendererSettings(ro));
@@ -204,8 +209,12 @@ int runDevices() {
 }
 
 int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap) {
+  if (!heatmap.empty()) checkWritable(heatmap);
   ImageF a = readExr(test);
   ImageF b = readExr(reference);
+  // NaN or infinite pixels make every metric meaningless (a NaN reference gave PSNR inf).
+  requireFinite(a, test);
+  requireFinite(b, reference);
   if (a.width != b.width || a.height != b.height) {
     throw Error(fmt::format("{}: size {}x{} differs from {} ({}x{})", test, a.width, a.height, reference, b.width,
                             b.height));

@@ -16,6 +16,7 @@ Setup loadSetup(const RenderOptions& options) {
   const auto loadStart = std::chrono::steady_clock::now();
   scene::LoadOptions loadOptions;
   loadOptions.builtinLights = options.lights;
+  loadOptions.allowOutsideUris = options.allowOutsideUris;
   if (options.lights > 0 && options.scene != "builtin:many-lights") {
     log::warn("--lights {}: only builtin:many-lights takes a light count; ignored for {}", options.lights, options.scene);
   }

@@ -1,22 +1,24 @@
-// PNG and EXR reading and writing for ImageF, on top of stb_image(_write) and tinyexr.
-// Used by the headless renderer, `restir compare` and the image tests.
+// PNG and EXR reading and writing for ImageF: stb_image_write and tinyexr encode into memory,
+// core/safe_file writes the bytes (checked, atomically); PNG decoding goes through
+// core/image_decode, EXR decoding through core/exr_reader.cpp. Used by the headless renderer,
+// `restir compare` and the image tests.
 #include "core/image.h"
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 
-#include <stb_image.h>
+#include <fmt/format.h>
 #include <stb_image_write.h>
 #include <tinyexr.h>
 
 #include "core/error.h"
+#include "core/image_decode.h"
+#include "core/safe_file.h"
 
 namespace restir {
 namespace {
@@ -28,27 +30,23 @@ namespace fs = std::filesystem;
   throw Error(path + ": " + what, exitCode);
 }
 
-std::string errnoText(int savedErrno) {
-  return savedErrno != 0 ? std::string(" (") + std::strerror(savedErrno) + ")" : std::string();
+// Encoded images larger than this are refused before they are read: a 16384 x 16384 RGBA
+// float image (what restir writes at most) is 4 GiB.
+constexpr uint64_t kMaxImageFileBytes = uint64_t(5) << 30;
+
+// Reads a whole image file or throws "<path>: cannot open (<reason>)".
+std::vector<unsigned char> readImageFile(const std::string& path) {
+  std::vector<unsigned char> bytes;
+  std::string why;
+  if (!readRegularFile(path, kMaxImageFileBytes, bytes, why)) fail(path, "cannot open (" + why + ")");
+  return bytes;
 }
 
-void createParentDirectories(const std::string& path) {
-  const fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) return;
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  if (ec) fail(path, "cannot create directory " + parent.string() + " (" + ec.message() + ")");
-}
-
-// Why a file cannot be read, or "" if it can be opened.
-std::string openFailure(const std::string& path) {
-  errno = 0;
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) return "cannot open" + errnoText(errno);
-  std::fclose(file);
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return "cannot open (Is a directory)";
-  return {};
+// stb_image_write's output callback: appends to a byte vector.
+void appendBytes(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(context);
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  out->insert(out->end(), bytes, bytes + size);
 }
 
 // NaN and negative values become 0.
@@ -112,81 +110,83 @@ void writePng(const std::string& path, const ImageF& image, const PngOptions& op
     }
     if (channels == 4) dst[3] = quantize8(src[3]);
   }
-  createParentDirectories(path);
-  errno = 0;
-  if (!stbi_write_png(path.c_str(), int(image.width), int(image.height), channels, bytes.data(),
-                      int(image.width) * channels))
-    fail(path, "cannot write" + errnoText(errno));
+  std::vector<unsigned char> encoded;
+  if (!stbi_write_png_to_func(&appendBytes, &encoded, int(image.width), int(image.height), channels, bytes.data(),
+                              int(image.width) * channels))
+    fail(path, "cannot encode the PNG (out of memory)");
+  writeFileAtomic(path, encoded.data(), encoded.size());
 }
 
 void writeExr(const std::string& path, const ImageF& image) {
   if (image.width == 0 || image.height == 0) fail(path, "cannot write an empty image");
-  createParentDirectories(path);
+  // What tinyexr's SaveEXR writes: float32 channels A, B, G, R (alphabetical, as EXR wants),
+  // ZIP-compressed, uncompressed when both sides are below 16 pixels.
+  const size_t pixelCount = size_t(image.width) * image.height;
+  std::vector<float> planes[4];  // A, B, G, R
+  for (int p = 0; p < 4; ++p) {
+    planes[p].resize(pixelCount);
+    const int channel = 3 - p;
+    for (size_t i = 0; i < pixelCount; ++i) planes[p][i] = image.rgba[i * 4 + size_t(channel)];
+  }
+  float* planePointers[4] = {planes[0].data(), planes[1].data(), planes[2].data(), planes[3].data()};
+  EXRImage exrImage;
+  InitEXRImage(&exrImage);
+  exrImage.num_channels = 4;
+  exrImage.images = reinterpret_cast<unsigned char**>(planePointers);
+  exrImage.width = int(image.width);
+  exrImage.height = int(image.height);
+  EXRHeader header;
+  InitEXRHeader(&header);
+  header.compression_type =
+      image.width < 16 && image.height < 16 ? TINYEXR_COMPRESSIONTYPE_NONE : TINYEXR_COMPRESSIONTYPE_ZIP;
+  EXRChannelInfo channels[4] = {};
+  int pixelTypes[4], requestedTypes[4];
+  const char* names[4] = {"A", "B", "G", "R"};
+  for (int c = 0; c < 4; ++c) {
+    std::strcpy(channels[c].name, names[c]);
+    pixelTypes[c] = TINYEXR_PIXELTYPE_FLOAT;
+    requestedTypes[c] = TINYEXR_PIXELTYPE_FLOAT;
+  }
+  header.num_channels = 4;
+  header.channels = channels;
+  header.pixel_types = pixelTypes;
+  header.requested_pixel_types = requestedTypes;
+  unsigned char* memory = nullptr;
   const char* message = nullptr;
-  errno = 0;
-  // SaveEXR writes float32 RGBA, ZIP-compressed (uncompressed below 16x16 pixels).
-  const int result = SaveEXR(image.rgba.data(), int(image.width), int(image.height),
-                             /* components = */ 4, /* save_as_fp16 = */ 0, path.c_str(), &message);
-  const int savedErrno = errno;
-  const std::string detail = takeExrError(message);
-  if (result == TINYEXR_ERROR_CANT_WRITE_FILE) fail(path, "cannot write" + errnoText(savedErrno));
-  if (result != TINYEXR_SUCCESS) fail(path, "cannot write (" + detail + ")");
+  const size_t size = SaveEXRImageToMemory(&exrImage, &header, &memory, &message);
+  const std::unique_ptr<unsigned char, decltype(&std::free)> owned(memory, &std::free);
+  if (size == 0 || !memory) fail(path, "cannot encode the EXR (" + takeExrError(message) + ")");
+  writeFileAtomic(path, memory, size);
 }
 
 ImageF readExr(const std::string& path) {
-  if (const std::string why = openFailure(path); !why.empty()) fail(path, why);
-
-  EXRVersion version;
-  const int versionResult = ParseEXRVersionFromFile(&version, path.c_str());
-  if (versionResult == TINYEXR_ERROR_INVALID_MAGIC_NUMBER ||
-      versionResult == TINYEXR_ERROR_INVALID_FILE)
-    fail(path, "not an OpenEXR file");
-  if (versionResult != TINYEXR_SUCCESS) fail(path, "unsupported OpenEXR version");
-  if (version.multipart || version.non_image)
-    fail(path, "multi-part and deep OpenEXR files are not supported");
-
-  // The header tells whether the file is single-channel (luminance): LoadEXR copies that one
-  // channel into alpha as well, but an image without an alpha channel must read as opaque.
-  EXRHeader header;
-  InitEXRHeader(&header);
-  const char* message = nullptr;
-  if (ParseEXRHeaderFromFile(&header, &version, path.c_str(), &message) != TINYEXR_SUCCESS)
-    fail(path, "invalid OpenEXR header (" + takeExrError(message) + ")");
-  int unlayeredChannels = 0;
-  for (int c = 0; c < header.num_channels; ++c)
-    if (!std::strchr(header.channels[c].name, '.')) ++unlayeredChannels;
-  FreeEXRHeader(&header);
-
-  float* rgba = nullptr;
-  int width = 0, height = 0;
-  const int result = LoadEXR(&rgba, &width, &height, path.c_str(), &message);
-  const std::unique_ptr<float, decltype(&std::free)> owned(rgba, &std::free);
-  if (result != TINYEXR_SUCCESS) fail(path, "cannot read (" + takeExrError(message) + ")");
-
-  ImageF image{uint32_t(width), uint32_t(height)};
-  std::copy_n(rgba, image.rgba.size(), image.rgba.begin());
-  if (unlayeredChannels == 1)
-    for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 1.0f;
-  return image;
+  const std::vector<unsigned char> bytes = readImageFile(path);
+  return decodeExr(bytes.data(), bytes.size(), path);
 }
 
 ImageF readPng(const std::string& path) {
-  if (const std::string why = openFailure(path); !why.empty()) fail(path, why);
-  int width = 0, height = 0, fileChannels = 0;
-  // 16-bit loading is exact for 8-bit files too (v * 257 / 65535 == v / 255).
-  stbi_us* pixels = stbi_load_16(path.c_str(), &width, &height, &fileChannels, 4);
-  if (!pixels) {
-    const char* reason = stbi_failure_reason();
-    fail(path, std::string("cannot decode image (") + (reason ? reason : "unknown error") + ")");
-  }
-  const std::unique_ptr<stbi_us, decltype(&stbi_image_free)> owned(pixels, &stbi_image_free);
-
-  ImageF image{uint32_t(width), uint32_t(height)};
+  const std::vector<unsigned char> bytes = readImageFile(path);
+  DecodedImage16 decoded;
+  std::string why;
+  if (!decodePngRgba16(bytes.data(), bytes.size(), ImageLimits{}, decoded, why))
+    fail(path, "cannot decode image (" + why + ")");
+  ImageF image{decoded.width, decoded.height};
   for (size_t i = 0; i < image.rgba.size(); ++i) {
-    const float v = float(pixels[i]) / 65535.0f;
+    // 16-bit values are exact for 8-bit files too (v * 257 / 65535 == v / 255).
+    const float v = float(decoded.rgba[i]) / 65535.0f;
     image.rgba[i] = i % 4 == 3 ? v : srgbToLinear(v);
   }
   return image;
+}
+
+void requireFinite(const ImageF& image, const std::string& path) {
+  for (size_t i = 0; i < image.rgba.size(); ++i) {
+    if (!std::isfinite(image.rgba[i])) {
+      const size_t pixel = i / 4;
+      fail(path, fmt::format("pixel ({}, {}) is not finite ({})", pixel % image.width, pixel / image.width,
+                             std::isnan(image.rgba[i]) ? "NaN" : "infinite"));
+    }
+  }
 }
 
 void writeImage(const std::string& path, const ImageF& image, const PngOptions& options) {

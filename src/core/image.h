@@ -1,6 +1,7 @@
 // Float images on the CPU and their files: PNG (tone-mapped sRGB, 8-bit) and EXR (linear float).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,11 +31,26 @@ struct PngOptions {
   bool srgbEncode = true;  // false: write the clamped values as they are (data AOVs)
 };
 
-// Throw restir::Error with a one-line message naming the file on failure.
+// Throw restir::Error with a one-line message naming the file on failure. The writers write a
+// temporary file beside the target and rename it (core/safe_file.h): a failed write (full disk,
+// file-size limit) leaves no partial file. The readers open regular files only.
 void writePng(const std::string& path, const ImageF& image, const PngOptions& options = {});
 void writeExr(const std::string& path, const ImageF& image);  // RGBA float32
-ImageF readExr(const std::string& path);                      // any RGB/RGBA EXR; A = 1 if absent
-ImageF readPng(const std::string& path);                      // decoded to linear [0,1] (sRGB decode)
+// Single-part scan-line EXR (NONE, ZIPS or ZIP; UINT, HALF or FLOAT channels), the kind
+// writeExr and tinyexr's SaveEXR write: R, G, B and A by name (a missing colour channel is 0,
+// a missing A is 1), or one channel / Y as grey. Anything else is refused with its reason.
+ImageF readExr(const std::string& path);
+ImageF readPng(const std::string& path);  // decoded to linear [0,1] (sRGB decode)
+
+// The largest width and height readExr accepts (restir renders at most 16384 x 16384).
+constexpr uint32_t kMaxExrSide = 16384;
+// readExr's decoder on bytes in memory (the fuzz target uses it); errors read "<name>: <problem>".
+ImageF decodeExr(const unsigned char* bytes, size_t size, const std::string& name,
+                 uint32_t maxDimension = kMaxExrSide);
+
+// Throws restir::Error("<path>: pixel (x, y) is not finite (NaN or infinite)") for the first
+// non-finite channel value, e.g. before comparing against a reference.
+void requireFinite(const ImageF& image, const std::string& path);
 // Write by extension: .png or .exr; anything else is an Error (exit code 2).
 void writeImage(const std::string& path, const ImageF& image, const PngOptions& options = {});
 

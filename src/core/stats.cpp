@@ -2,15 +2,12 @@
 #include "core/stats.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numeric>
 
 #include "core/error.h"
+#include "core/safe_file.h"
 
 namespace restir {
 namespace {
@@ -69,20 +66,8 @@ void writeStatsJson(const std::string& path, const nlohmann::json& meta,
   const nlohmann::json root = {
       {"meta", meta}, {"passes", passesJson}, {"total_median_ms", totalMedian}};
 
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-    if (ec)
-      throw Error(path + ": cannot create directory " + parent.string() + " (" + ec.message() +
-                  ")");
-  }
-  errno = 0;
-  std::ofstream file(path);
-  if (!file) throw Error(path + ": cannot write (" + std::strerror(errno) + ")");
-  file << root.dump(2) << '\n';
-  file.close();
-  if (!file) throw Error(path + ": cannot write (" + std::strerror(errno) + ")");
+  const std::string text = root.dump(2) + "\n";
+  writeFileAtomic(path, text.data(), text.size());
 }
 
 }  // namespace restir

@@ -25,7 +25,8 @@ double percentile(const std::vector<double>& samples, double p);
 
 // Writes {"meta": meta, "passes": {"<name>": {"median_ms", "mean_ms", "min_ms", "max_ms",
 // "p90_ms", "samples"}}, "total_median_ms": sum of the passes' medians}. An empty pass has
-// null statistics, samples 0, and adds nothing to the total. Creates parent directories.
+// null statistics, samples 0, and adds nothing to the total. Creates parent directories; the
+// file is replaced atomically (core/safe_file.h), so a failed write leaves no partial file.
 // Throws restir::Error naming the file when it cannot be written or a pass name repeats.
 void writeStatsJson(const std::string& path, const nlohmann::json& meta,
                     const std::vector<PassTiming>& passes);

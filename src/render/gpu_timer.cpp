@@ -48,12 +48,39 @@ void GpuTimer::collect() {
     auto it = std::find_if(m_history.begin(), m_history.end(),
                            [&](const PassTiming& p) { return p.name == m_scopes[i]; });
     if (it == m_history.end()) {
-      m_history.push_back({m_scopes[i], {}});
+      std::vector<double> storage;
+      if (!m_spare.empty()) {
+        storage = std::move(m_spare.back());
+        m_spare.pop_back();
+      } else {
+        // Allocate and touch the whole ring now (resize writes every element), then empty it:
+        // the capacity stays, so later samples land in memory that is already resident.
+        storage.resize(kMaxHistoryFrames);
+        storage.clear();
+      }
+      m_history.push_back({m_scopes[i], std::move(storage)});
+      m_oldest.push_back(0);
       it = m_history.end() - 1;
     }
-    it->milliseconds.push_back(ms);
+    std::vector<double>& samples = it->milliseconds;
+    if (samples.size() < kMaxHistoryFrames) {
+      samples.push_back(ms);
+    } else {
+      size_t& oldest = m_oldest[size_t(it - m_history.begin())];
+      samples[oldest] = ms;
+      oldest = (oldest + 1) % kMaxHistoryFrames;
+    }
   }
   m_scopes.clear();
+}
+
+void GpuTimer::clearHistory() {
+  for (PassTiming& pass : m_history) {
+    pass.milliseconds.clear();
+    m_spare.push_back(std::move(pass.milliseconds));
+  }
+  m_history.clear();
+  m_oldest.clear();
 }
 
 }  // namespace restir::render

@@ -1,4 +1,5 @@
-// GPU timestamps around each pass of a frame, collected into per-pass histories (milliseconds).
+// GPU timestamps around each pass of a frame, collected into per-pass histories (milliseconds)
+// of bounded size: a long run (the viewer, a soak) keeps constant memory.
 #pragma once
 
 #include <string>
@@ -19,11 +20,19 @@ class GpuTimer {
   void beginFrame(VkCommandBuffer cmd);  // resets the queries of this frame
   void begin(VkCommandBuffer cmd, const std::string& name);
   void end(VkCommandBuffer cmd);
-  // After the frame's work completed: appends each scope's time to its history.
+  // After the frame's work completed: appends each scope's time to its history. A history
+  // holds the latest kMaxHistoryFrames samples: once full, each new sample replaces the oldest
+  // (the samples' order is then rotated; the summary statistics do not depend on it).
   void collect();
 
+  // Frames of history kept per pass: `restir render --stats` and `restir bench` summarise all
+  // frames of runs up to this long. 128 KiB a pass, allocated (and touched) when the pass first
+  // appears, so the resident memory does not grow frame by frame.
+  static constexpr size_t kMaxHistoryFrames = 16384;
+
   const std::vector<PassTiming>& history() const { return m_history; }
-  void clearHistory() { m_history.clear(); }
+  // Empties the histories; their storage is kept for the passes of the next frames.
+  void clearHistory();
 
  private:
   const vk::Context& m_ctx;
@@ -32,6 +41,8 @@ class GpuTimer {
   std::vector<std::string> m_scopes;  // this frame's, in order
   bool m_open = false;
   std::vector<PassTiming> m_history;
+  std::vector<size_t> m_oldest;              // per history: the sample the next one replaces once full
+  std::vector<std::vector<double>> m_spare;  // storage of cleared histories, reused
 };
 
 }  // namespace restir::render

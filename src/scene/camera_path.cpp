@@ -5,8 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <glm/gtc/constants.hpp>
@@ -14,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_limits.h"
+#include "core/safe_file.h"
 
 namespace restir::scene {
 
@@ -58,14 +59,17 @@ glm::vec3 perpendicularUp(const glm::vec3& forward, const glm::vec3& up) {
 
 CameraPath CameraPath::fromFile(const std::string& path) {
   const std::string name = std::filesystem::path(path).filename().string();
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw Error(name + ": file not found");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return fromJson(text.str(), name);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(name + ": file not found");
+  // A regular file of at most 64 MiB (a FIFO or /dev/zero would never end).
+  std::vector<unsigned char> bytes;
+  std::string why;
+  if (!readRegularFile(path, uint64_t(64) << 20, bytes, why)) throw Error(name + ": cannot read the file (" + why + ")");
+  return fromJson(std::string(bytes.begin(), bytes.end()), name);
 }
 
 CameraPath CameraPath::fromJson(const std::string& text, const std::string& nameForErrors) {
+  if (const std::string deep = jsonDepthError(text); !deep.empty()) throw Error(nameForErrors + ": " + deep);
   json document;
   try {
     document = json::parse(text);

@@ -1,14 +1,24 @@
 // glTF 2.0 loader (.gltf and .glb) on top of tinygltf: validates the whole file first (every
 // index and byte range), then converts nodes, meshes, materials, textures, lights and cameras
-// into a Scene. Called by loadScene (loader.cpp).
+// into a Scene. Called by loadScene (loader.cpp) and loadGltfFromMemory (the fuzz target).
+//
+// Hostile files: before tinygltf sees the JSON its nesting depth is bounded (tinygltf recurses
+// per level) and its index-valued integers are checked to fit an int (tinygltf truncates them);
+// the GLB chunk layout is checked against the file; external files are read through a sandbox
+// (regular files only, with a size limit, inside the scene's folder unless
+// LoadOptions::allowOutsideUris); byte ranges are checked in 64 bits with explicit overflow
+// checks; element counts must be backed by bytes; the geometry the file expands into is
+// bounded by a multiple of its size; images are PNG or JPEG by signature, with pixel limits.
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <glm/gtc/quaternion.hpp>
@@ -17,6 +27,9 @@
 #include <tiny_gltf.h>
 
 #include "core/error.h"
+#include "core/image_decode.h"
+#include "core/json_limits.h"
+#include "core/safe_file.h"
 #include "scene/geometry.h"
 #include "scene/loader.h"
 
@@ -33,6 +46,24 @@ const std::set<std::string> kSupportedExtensions = {
 // Larger element counts than this are refused (a corrupt count, not a real scene).
 constexpr size_t kMaxAccessorCount = size_t(1) << 31;
 
+// The CPU geometry a file may expand into (vertices, indices, emissive triangles): this much
+// plus kExpansionFactor times its bytes (the scene file and its external buffers). Un-indexing
+// one-byte indices into 48-byte vertices expands ~50-fold, a triangle fan ~150-fold; only a
+// file that reuses its data over and over (thousands of primitives on one accessor, one
+// emissive mesh instanced a million times) goes beyond.
+constexpr uint64_t kExpansionSlack = uint64_t(64) << 20;
+constexpr uint64_t kExpansionFactor = 256;
+
+// Keys whose integer values tinygltf stores in an int (truncating larger ones silently, so
+// `"mesh": 4294967296` would become mesh 0). Also sparse "count" and "byteOffset", and the
+// values of "attributes" / "targets" objects.
+const std::set<std::string, std::less<>> kIntKeys = {
+    "buffer",  "bufferView", "componentType", "indices", "material", "mode",      "mesh",
+    "camera",  "skin",       "children",      "nodes",   "scene",    "index",     "texCoord",
+    "source",  "sampler",    "target",        "magFilter", "minFilter", "wrapS", "wrapT",
+    "light",   "joints",     "skeleton",      "inverseBindMatrices", "input", "output", "node",
+    "width",   "height",     "byteStride"};
+
 std::string firstLine(const std::string& text) {
   std::istringstream stream(text);
   std::string line;
@@ -48,13 +79,109 @@ std::string lowercase(std::string text) {
   return text;
 }
 
-// Reads a whole file; false when it cannot be opened.
-bool readFile(const fs::path& path, std::vector<unsigned char>& bytes) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return false;
-  bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  return !file.bad();
-}
+// External files (buffer and image URIs) as tinygltf and the image decoder see them: regular
+// files only, at most LoadOptions::maxFileBytes each, inside `root` (the scene's folder) unless
+// outside files are allowed. tinygltf's default callbacks would open FIFOs and devices, expand
+// `~` and `$VAR` with wordexp, and try the current directory as well.
+class FileSandbox {
+ public:
+  FileSandbox(const fs::path& root, const LoadOptions& options) : m_options(options) {
+    std::error_code ec;
+    m_root = fs::weakly_canonical(fs::absolute(root, ec), ec);
+    if (ec) m_root = fs::absolute(root).lexically_normal();
+    m_rootPrefix = m_root.string();
+    if (m_rootPrefix.empty() || m_rootPrefix.back() != '/') m_rootPrefix += '/';
+  }
+
+  const fs::path& root() const { return m_root; }
+  uint64_t bytesRead() const { return m_bytesRead; }
+  const std::string& lastError() const { return m_lastError; }
+
+  // Reads `uri` (percent-decoded already), relative to the root; false with `error` set.
+  bool read(const std::string& uri, uint64_t maxBytes, std::vector<unsigned char>& bytes, std::string& error) {
+    fs::path resolved;
+    if (!resolve(fs::path(uri), resolved, error)) return false;
+    if (!readRegularFile(resolved.string(), maxBytes, bytes, error)) return false;
+    m_bytesRead += bytes.size();
+    return true;
+  }
+
+  void install(tinygltf::TinyGLTF& gltf) {
+    tinygltf::FsCallbacks callbacks{};
+    callbacks.FileExists = &FileSandbox::fileExists;
+    callbacks.ExpandFilePath = [](const std::string& path, void*) { return path; };
+    callbacks.ReadWholeFile = &FileSandbox::readWholeFile;
+    callbacks.WriteWholeFile = [](std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+      if (err) *err = "writing is disabled";
+      return false;
+    };
+    callbacks.user_data = this;
+    gltf.SetFsCallbacks(callbacks);
+  }
+
+ private:
+  // `path` relative to the root (or absolute), made canonical (symbolic links resolved).
+  bool resolve(const fs::path& path, fs::path& resolved, std::string& error) const {
+    if (path.empty()) {
+      error = "empty URI";
+      return false;
+    }
+    if (path.is_absolute() && !m_options.allowOutsideUris) {
+      error = fmt::format("'{}' is an absolute path (allowed with --allow-outside-uris)", path.string());
+      return false;
+    }
+    std::error_code ec;
+    resolved = fs::weakly_canonical(path.is_absolute() ? path : m_root / path, ec);
+    if (ec) resolved = (path.is_absolute() ? path : m_root / path).lexically_normal();
+    if (m_options.allowOutsideUris) return true;
+    const auto [rootEnd, pathEnd] = std::mismatch(m_root.begin(), m_root.end(), resolved.begin(), resolved.end());
+    (void)pathEnd;
+    if (rootEnd != m_root.end()) {
+      error = fmt::format("'{}' resolves outside the scene's folder (allowed with --allow-outside-uris)",
+                          path.string());
+      return false;
+    }
+    return true;
+  }
+
+  // tinygltf joins the URI to the base folder we give it (the root, absolute) and then to "."
+  // (the current directory), which is never searched. Paths outside the root "exist" so that
+  // readWholeFile can say why they are refused.
+  static bool fileExists(const std::string& path, void* user) {
+    auto* self = static_cast<FileSandbox*>(user);
+    if (path.rfind(self->m_rootPrefix, 0) != 0) return false;
+    fs::path resolved;
+    std::string error;
+    if (!self->resolve(fs::path(path.substr(self->m_rootPrefix.size())), resolved, error)) return true;
+    std::error_code ec;
+    return fs::exists(resolved, ec);
+  }
+
+  static bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto* self = static_cast<FileSandbox*>(user);
+    const std::string uri = path.rfind(self->m_rootPrefix, 0) == 0 ? path.substr(self->m_rootPrefix.size()) : path;
+    std::string error;
+    if (!self->read(uri, self->m_options.maxFileBytes, *out, error)) {
+      self->m_lastError = fmt::format("external file '{}' {}", uri, error);
+      if (err) *err = error;
+      return false;
+    }
+    return true;
+  }
+
+  const LoadOptions& m_options;
+  fs::path m_root;
+  std::string m_rootPrefix;  // m_root with a trailing '/'
+  uint64_t m_bytesRead = 0;
+  std::string m_lastError;
+};
+
+// a + b and a * b in 64 bits; false on overflow.
+bool addChecked(uint64_t a, uint64_t b, uint64_t& sum) { return !__builtin_add_overflow(a, b, &sum); }
+bool mulChecked(uint64_t a, uint64_t b, uint64_t& product) { return !__builtin_mul_overflow(a, b, &product); }
+
+// A double that is finite as a float too (1e300 is a finite double but an infinite float).
+bool finiteFloat(double v) { return std::isfinite(v) && std::isfinite(static_cast<float>(v)); }
 
 // %XX decoding of relative URIs ("my%20image.png").
 std::string percentDecode(const std::string& uri) {
@@ -160,9 +287,7 @@ uint32_t readUnsigned(const unsigned char* bytes, int componentType) {
 }
 
 bool allFinite(const std::vector<double>& values) {
-  return std::all_of(values.begin(), values.end(), [](double v) {
-    return std::isfinite(v) && std::isfinite(static_cast<float>(v));
-  });
+  return std::all_of(values.begin(), values.end(), finiteFloat);
 }
 
 glm::vec3 anyPerpendicular(const glm::vec3& n) {
@@ -170,41 +295,44 @@ glm::vec3 anyPerpendicular(const glm::vec3& n) {
   return glm::normalize(glm::cross(axis, n));
 }
 
-// Image-loader callback: images in bufferViews are decoded later (after their byte range is
-// validated); data-URI images are decoded now, and a failure is a warning, not an error.
+// Image-loader callback: tinygltf calls it with the decoded bytes of each data-URI image (and
+// with bufferView images, which are read after their byte range is validated). Nothing is
+// decoded here: images are decoded when a material uses them (decodedImage).
 struct ImageLoaderState {
-  std::vector<std::string> warnings;
-  std::set<int> failed;  // images already reported
+  std::map<int, std::vector<unsigned char>> dataUriBytes;  // glTF image -> encoded PNG/JPEG bytes
 };
 
 bool loadImageCallback(tinygltf::Image* image, const int imageIndex, std::string* err, std::string* warn,
                        int requiredWidth, int requiredHeight, const unsigned char* bytes, int size,
                        void* userData) {
   (void)err;
+  (void)warn;
   (void)requiredWidth;
   (void)requiredHeight;
-  if (image->bufferView >= 0) return true;
+  if (image->bufferView >= 0 || size <= 0) return true;
   auto* state = static_cast<ImageLoaderState*>(userData);
-  std::string decodeError;
-  // No user data: tinygltf's default option, which expands every image to RGBA.
-  if (!tinygltf::LoadImageData(image, imageIndex, &decodeError, warn, 0, 0, bytes, size, nullptr)) {
-    state->warnings.push_back(fmt::format("image {} could not be decoded ({}); its textures are ignored",
-                                          imageIndex, firstLine(decodeError)));
-    state->failed.insert(imageIndex);
-    image->image.clear();
-  }
+  state->dataUriBytes[imageIndex].assign(bytes, bytes + size);
   return true;
 }
 
 class GltfLoader {
  public:
-  explicit GltfLoader(const std::string& path) : m_path(path), m_fileName(fs::path(path).filename().string()) {}
+  // `source`: the path Scene::source records; `fileName`: the prefix of every message; external
+  // files are looked up in `baseDir`.
+  GltfLoader(std::vector<unsigned char> bytes, const std::string& source, const std::string& fileName,
+             const fs::path& baseDir, bool binaryByName, const LoadOptions& options)
+      : m_source(source),
+        m_fileName(fileName),
+        m_bytes(std::move(bytes)),
+        m_binaryByName(binaryByName),
+        m_options(options),
+        m_sandbox(baseDir, options) {}
 
   Scene load() {
     parse();
     checkExtensions();
     validate();
-    m_scene.source = m_path;
+    m_scene.source = m_source;
     convertMaterials();
     convertMeshes();
     traverseNodes();
@@ -215,6 +343,7 @@ class GltfLoader {
                              m_skippedPrimitives)
                : std::string("no triangles to render in the default scene"));
     }
+    checkSceneExtent();
     return std::move(m_scene);
   }
 
@@ -224,41 +353,48 @@ class GltfLoader {
 
   // ---- Parsing -------------------------------------------------------------------------------
   void parse() {
-    std::error_code ec;
-    if (!fs::is_regular_file(m_path, ec)) fail("file not found");
-    std::vector<unsigned char> bytes;
-    if (!readFile(m_path, bytes)) fail("cannot read the file");
-    const std::string extension = lowercase(fs::path(m_path).extension().string());
-    const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-    if (extension == ".glb" || binary) checkGlbHeader(bytes);
-    if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail("file larger than 4 GiB");
+    const bool binary = m_bytes.size() >= 4 && std::memcmp(m_bytes.data(), "glTF", 4) == 0;
+    std::string_view json;
+    uint32_t glbLength = 0;
+    if (m_binaryByName || binary) {
+      checkGlb(glbLength);
+      uint32_t jsonLength;
+      std::memcpy(&jsonLength, m_bytes.data() + 12, 4);
+      json = std::string_view(reinterpret_cast<const char*>(m_bytes.data()) + 20, jsonLength);
+    } else {
+      if (m_bytes.empty()) fail("empty file");
+      if (m_bytes.size() > std::numeric_limits<unsigned int>::max()) fail("file larger than 4 GiB");
+      json = std::string_view(reinterpret_cast<const char*>(m_bytes.data()), m_bytes.size());
+    }
+    // Depth first: tinygltf turns the document into tinygltf::Value recursively.
+    if (const std::string deep = jsonDepthError(json); !deep.empty()) fail(deep);
+    nlohmann::json document;
+    try {
+      document = nlohmann::json::parse(json.begin(), json.end());
+    } catch (const nlohmann::json::exception& e) {
+      std::string what = firstLine(e.what());
+      if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos)
+        what = what.substr(what.find("] ") + 2);
+      fail("malformed JSON: " + what);
+    }
+    checkJsonIntegers(document);
+    checkImageBufferViews(document);
 
     tinygltf::TinyGLTF gltf;
     ImageLoaderState imageState;
     gltf.SetImageLoader(&loadImageCallback, &imageState);
+    m_sandbox.install(gltf);
     std::string err, warning;
-    const std::string baseDir = fs::path(m_path).parent_path().string();
+    const std::string baseDir = m_sandbox.root().string();
     bool ok = false;
     if (binary) {
-      ok = gltf.LoadBinaryFromMemory(&m_model, &err, &warning, bytes.data(),
-                                     static_cast<unsigned int>(bytes.size()), baseDir);
+      ok = gltf.LoadBinaryFromMemory(&m_model, &err, &warning, m_bytes.data(), glbLength, baseDir);
     } else {
-      if (bytes.empty()) fail("empty file");
-      const std::string text(bytes.begin(), bytes.end());
-      try {
-        const nlohmann::json parsed = nlohmann::json::parse(text);
-        (void)parsed;
-      } catch (const nlohmann::json::exception& e) {
-        std::string what = firstLine(e.what());
-        if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos)
-          what = what.substr(what.find("] ") + 2);
-        fail("malformed JSON: " + what);
-      }
-      ok = gltf.LoadASCIIFromString(&m_model, &err, &warning, text.c_str(),
-                                    static_cast<unsigned int>(text.size()), baseDir);
+      ok = gltf.LoadASCIIFromString(&m_model, &err, &warning, json.data(), static_cast<unsigned int>(json.size()),
+                                    baseDir);
     }
     if (!ok) {
-      std::string message = firstLine(err.empty() ? warning : err);
+      std::string message = !m_sandbox.lastError().empty() ? m_sandbox.lastError() : firstLine(err.empty() ? warning : err);
       // tinygltf quotes whole data URIs: keep the message to one readable line.
       if (message.size() > 200) message = message.substr(0, 200) + "...";
       fail(message);
@@ -270,12 +406,17 @@ class GltfLoader {
         if (!line.empty()) warn(line);
       }
     }
-    for (const std::string& message : imageState.warnings) warn(message);
-    m_reportedImages = imageState.failed;
+    m_dataUriImages = std::move(imageState.dataUriBytes);
+    m_inputBytes = m_bytes.size() + m_sandbox.bytesRead();
+    m_bytes.clear();
+    m_bytes.shrink_to_fit();
   }
 
-  // GLB layout: 12-byte header (magic, version, length), then chunks (length, type, data).
-  void checkGlbHeader(const std::vector<unsigned char>& bytes) const {
+  // GLB layout: 12-byte header (magic, version, length), then chunks of (length, type, data):
+  // JSON first, then optionally BIN. Every chunk must lie inside the length the header gives,
+  // and that inside the file (tinygltf forgets the BIN chunk's own 8-byte header).
+  void checkGlb(uint32_t& length) const {
+    const std::vector<unsigned char>& bytes = m_bytes;
     auto u32 = [&](size_t offset) {
       uint32_t value;
       std::memcpy(&value, bytes.data() + offset, 4);
@@ -284,12 +425,83 @@ class GltfLoader {
     if (bytes.size() < 12) fail(fmt::format("truncated GLB: {} bytes, the header alone is 12", bytes.size()));
     if (std::memcmp(bytes.data(), "glTF", 4) != 0) fail("bad GLB magic (expected 'glTF')");
     if (u32(4) != 2) fail(fmt::format("unsupported GLB version {} (expected 2)", u32(4)));
-    if (u32(8) > bytes.size())
-      fail(fmt::format("truncated GLB: header says {} bytes, the file has {}", u32(8), bytes.size()));
-    if (bytes.size() < 20) fail("truncated GLB: no JSON chunk");
+    length = u32(8);
+    if (length > bytes.size())
+      fail(fmt::format("truncated GLB: header says {} bytes, the file has {}", length, bytes.size()));
+    if (length < 20) fail("truncated GLB: no JSON chunk");
     if (u32(16) != 0x4E4F534Au) fail("GLB first chunk is not JSON");
-    if (20ull + u32(12) > bytes.size())
+    const uint64_t jsonEnd = 20ull + u32(12);
+    if (jsonEnd > length)
       fail(fmt::format("truncated GLB: JSON chunk of {} bytes does not fit in the file", u32(12)));
+    if (u32(12) == 0) fail("GLB JSON chunk is empty");
+    if (jsonEnd < length) {
+      if (jsonEnd + 8 > length) fail("truncated GLB: the chunk after JSON has no complete header");
+      const uint64_t binEnd = jsonEnd + 8 + u32(size_t(jsonEnd));
+      if (binEnd > length)
+        fail(fmt::format("truncated GLB: BIN chunk of {} bytes does not fit in the file ({} bytes after its header)",
+                         u32(size_t(jsonEnd)), length - jsonEnd - 8));
+    }
+  }
+
+  // Integers that tinygltf keeps as int must fit one. User data under "extras" is left alone.
+  void checkJsonIntegers(const nlohmann::json& root) const {
+    struct Item {
+      const nlohmann::json* value;
+      std::string_view key;  // the object key it is under (array elements inherit it)
+      bool sparse;           // inside an accessor's "sparse" object
+      bool indexValues;      // a value of "attributes" or of a morph target
+    };
+    std::vector<Item> stack{{&root, "", false, false}};
+    while (!stack.empty()) {
+      const Item item = stack.back();
+      stack.pop_back();
+      const nlohmann::json& value = *item.value;
+      if (value.is_object()) {
+        const bool attributes = item.key == "attributes" || item.key == "targets";
+        for (auto it = value.begin(); it != value.end(); ++it) {
+          if (it.key() == "extras") continue;
+          stack.push_back({&it.value(), it.key(), item.sparse || item.key == "sparse", attributes});
+        }
+      } else if (value.is_array()) {
+        for (const nlohmann::json& element : value) stack.push_back({&element, item.key, item.sparse, item.indexValues});
+      } else if (value.is_number_integer()) {
+        const bool isInt = item.indexValues || kIntKeys.count(item.key) > 0 ||
+                           (item.sparse && (item.key == "count" || item.key == "byteOffset"));
+        if (!isInt) continue;
+        const bool fits = value.is_number_unsigned() ? value.get<uint64_t>() <= uint64_t(INT_MAX)
+                                                     : value.get<int64_t>() >= INT_MIN && value.get<int64_t>() <= INT_MAX;
+        if (!fits) fail(fmt::format("\"{}\": {} is out of range (at most {})", item.key, value.dump(), INT_MAX));
+      }
+    }
+  }
+
+  // tinygltf hands an image's bufferView bytes to the image callback while it parses, before
+  // any validation: the view must lie inside its buffer's declared byteLength (the size
+  // tinygltf then insists the buffer's data has).
+  void checkImageBufferViews(const nlohmann::json& root) const {
+    if (!root.is_object() || !root.contains("images") || !root["images"].is_array()) return;
+    const nlohmann::json& views = root.contains("bufferViews") ? root["bufferViews"] : nlohmann::json();
+    const nlohmann::json& buffers = root.contains("buffers") ? root["buffers"] : nlohmann::json();
+    auto unsignedAt = [](const nlohmann::json& object, const char* key, uint64_t& out) {
+      if (!object.is_object() || !object.contains(key)) return false;
+      const nlohmann::json& v = object[key];
+      if (!v.is_number_unsigned()) return false;
+      out = v.get<uint64_t>();
+      return true;
+    };
+    for (const nlohmann::json& image : root["images"]) {
+      uint64_t viewIndex = 0, bufferIndex = 0, bufferLength = 0, offset = 0, length = 0, end = 0;
+      if (!unsignedAt(image, "bufferView", viewIndex)) continue;
+      if (!views.is_array() || viewIndex >= views.size()) continue;  // tinygltf reports it
+      const nlohmann::json& view = views[size_t(viewIndex)];
+      if (!unsignedAt(view, "buffer", bufferIndex) || !buffers.is_array() || bufferIndex >= buffers.size()) continue;
+      if (!unsignedAt(buffers[size_t(bufferIndex)], "byteLength", bufferLength)) continue;
+      unsignedAt(view, "byteOffset", offset);
+      unsignedAt(view, "byteLength", length);
+      if (!addChecked(offset, length, end) || end > bufferLength)
+        fail(fmt::format("bufferView {} (bytes {}..{}) is out of range of buffer {} ({} bytes)", viewIndex, offset,
+                         end, bufferIndex, bufferLength));
+    }
   }
 
   void checkExtensions() {
@@ -368,6 +580,10 @@ class GltfLoader {
           (!material.emissiveFactor.empty() && material.emissiveFactor.size() != 3) ||
           !allFinite(material.emissiveFactor))
         fail(fmt::format("material {} has an invalid baseColorFactor or emissiveFactor", i));
+      if (!finiteFloat(material.pbrMetallicRoughness.metallicFactor) ||
+          !finiteFloat(material.pbrMetallicRoughness.roughnessFactor) || !finiteFloat(material.normalTexture.scale) ||
+          !finiteFloat(material.alphaCutoff))
+        fail(fmt::format("material {} has a non-finite metallic, roughness, normal scale or alpha cutoff", i));
     }
     for (size_t m = 0; m < model.meshes.size(); ++m) {
       const tinygltf::Mesh& mesh = model.meshes[m];
@@ -392,9 +608,17 @@ class GltfLoader {
     for (size_t i = 0; i < model.cameras.size(); ++i) validateCamera(i);
     for (size_t i = 0; i < model.lights.size(); ++i) {
       const tinygltf::Light& light = model.lights[i];
-      if (!std::isfinite(light.intensity) || light.intensity < 0.0 || !allFinite(light.color) ||
-          (!light.color.empty() && light.color.size() != 3) || !std::isfinite(light.range) || light.range < 0.0)
-        fail(fmt::format("light {} has a negative or non-finite intensity, colour or range", i));
+      if (!finiteFloat(light.intensity) || light.intensity < 0.0 || !allFinite(light.color) ||
+          (!light.color.empty() && light.color.size() != 3) || !finiteFloat(light.range) || light.range < 0.0)
+        fail(fmt::format("light {} has a negative or non-finite intensity, colour or range "
+                         "(values beyond 3.4e38 overflow a float)", i));
+      if (!finiteFloat(light.spot.innerConeAngle) || !finiteFloat(light.spot.outerConeAngle))
+        fail(fmt::format("light {} has a non-finite cone angle", i));
+      // The radiance the shaders compute, colour times intensity, must stay a float too.
+      for (double c : light.color) {
+        if (!finiteFloat(c * light.intensity))
+          fail(fmt::format("light {}: colour times intensity ({} x {}) overflows a float", i, c, light.intensity));
+      }
     }
     validateNodes();
     if (model.defaultScene >= 0 && size_t(model.defaultScene) >= model.scenes.size() && !model.scenes.empty())
@@ -410,28 +634,37 @@ class GltfLoader {
 
   void validateAccessor(size_t i) {
     const tinygltf::Accessor& accessor = m_model.accessors[i];
-    const size_t size = componentSize(accessor.componentType);
-    const size_t components = componentCount(accessor.type);
+    const uint64_t size = componentSize(accessor.componentType);
+    const uint64_t components = componentCount(accessor.type);
     if (size == 0) fail(fmt::format("accessor {} has unsupported componentType {}", i, accessor.componentType));
     if (components == 0) fail(fmt::format("accessor {} has an invalid type", i));
     if (accessor.count > kMaxAccessorCount) fail(fmt::format("accessor {} count {} is too large", i, accessor.count));
-    const size_t elementSize = size * components;
+    const uint64_t elementSize = size * components;
     if (accessor.bufferView >= 0) {
       if (size_t(accessor.bufferView) >= m_model.bufferViews.size())
         fail(fmt::format("accessor {} references bufferView {}, but the file has {} bufferView(s)", i,
                          accessor.bufferView, m_model.bufferViews.size()));
       const tinygltf::BufferView& view = m_model.bufferViews[size_t(accessor.bufferView)];
-      const size_t stride = view.byteStride ? view.byteStride : elementSize;
+      const uint64_t stride = view.byteStride ? view.byteStride : elementSize;
       if (stride < elementSize)
         fail(fmt::format("accessor {}: byteStride {} of bufferView {} is smaller than an element ({} bytes)", i,
                          stride, accessor.bufferView, elementSize));
       if (accessor.count > 0) {
-        // count <= 2^31 and stride <= 252: no overflow in 64 bits.
-        const uint64_t end = uint64_t(accessor.byteOffset) + uint64_t(accessor.count - 1) * stride + elementSize;
-        if (end > view.byteLength)
+        // byteOffset + stride * (count - 1) + elementSize, each step checked: a byteOffset near
+        // 2^64 must not wrap around to a small end.
+        uint64_t end = 0;
+        const bool fits = mulChecked(uint64_t(accessor.count - 1), stride, end) && addChecked(end, elementSize, end) &&
+                          addChecked(end, uint64_t(accessor.byteOffset), end);
+        if (!fits || end > view.byteLength)
           fail(fmt::format("accessor {} reads past the end of bufferView {} (needs {} bytes, has {})", i,
-                           accessor.bufferView, end, view.byteLength));
+                           accessor.bufferView, fits ? fmt::format("{}", end) : std::string("more than 2^64"),
+                           view.byteLength));
       }
+    } else if (accessor.count > m_inputBytes) {
+      // Without a bufferView the elements are zeros (plus sparse values): nothing in the file
+      // backs the count, so it may not exceed the file's size.
+      fail(fmt::format("accessor {} has {} elements but no bufferView; more than the file's {} bytes", i,
+                       accessor.count, m_inputBytes));
     }
     if (accessor.sparse.isSparse) {
       const auto& sparse = accessor.sparse;
@@ -443,11 +676,12 @@ class GltfLoader {
           fail(fmt::format("accessor {} sparse data references bufferView {}, but the file has {}", i, view,
                            m_model.bufferViews.size()));
       }
-      const size_t indexSize = componentSize(sparse.indices.componentType);
+      const uint64_t indexSize = componentSize(sparse.indices.componentType);
       if (indexSize == 0 || sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
           sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT ||
           sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
         fail(fmt::format("accessor {} sparse indices have an invalid componentType", i));
+      // sparse.count < 2^31 and the offsets are ints: no overflow in 64 bits.
       const uint64_t indicesEnd = uint64_t(std::max(sparse.indices.byteOffset, 0)) + uint64_t(sparse.count) * indexSize;
       const uint64_t valuesEnd = uint64_t(std::max(sparse.values.byteOffset, 0)) + uint64_t(sparse.count) * elementSize;
       if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0 ||
@@ -461,20 +695,20 @@ class GltfLoader {
     const tinygltf::Camera& camera = m_model.cameras[i];
     if (camera.type == "perspective") {
       const tinygltf::PerspectiveCamera& p = camera.perspective;
-      if (!std::isfinite(p.yfov) || p.yfov <= 0.0 || p.yfov >= 3.14159265)
+      if (!finiteFloat(p.yfov) || p.yfov <= 0.0 || p.yfov >= 3.14159265)
         fail(fmt::format("camera {} has an invalid yfov {} (must be in (0, pi))", i, p.yfov));
       // tinygltf stores an absent aspectRatio as 0, so only a negative one is detectably bad.
-      if (!std::isfinite(p.aspectRatio) || p.aspectRatio < 0.0)
+      if (!finiteFloat(p.aspectRatio) || p.aspectRatio < 0.0)
         fail(fmt::format("camera {} has an invalid aspectRatio {} (must be > 0)", i, p.aspectRatio));
-      if (!std::isfinite(p.znear) || p.znear <= 0.0)
+      if (!finiteFloat(p.znear) || p.znear <= 0.0)
         fail(fmt::format("camera {} has an invalid znear {} (must be > 0)", i, p.znear));
-      if (!std::isfinite(p.zfar) || p.zfar < 0.0 || (p.zfar > 0.0 && p.zfar <= p.znear))
+      if (!finiteFloat(p.zfar) || p.zfar < 0.0 || (p.zfar > 0.0 && p.zfar <= p.znear))
         fail(fmt::format("camera {} has an invalid zfar {} (must be > znear)", i, p.zfar));
     } else if (camera.type == "orthographic") {
       const tinygltf::OrthographicCamera& o = camera.orthographic;
-      if (!std::isfinite(o.xmag) || !std::isfinite(o.ymag) || o.xmag == 0.0 || o.ymag == 0.0)
+      if (!finiteFloat(o.xmag) || !finiteFloat(o.ymag) || float(o.xmag) == 0.0f || float(o.ymag) == 0.0f)
         fail(fmt::format("camera {} has an invalid xmag/ymag (must be non-zero)", i));
-      if (!std::isfinite(o.znear) || o.znear < 0.0 || !std::isfinite(o.zfar) || o.zfar <= o.znear)
+      if (!finiteFloat(o.znear) || o.znear < 0.0 || !finiteFloat(o.zfar) || float(o.zfar) <= float(o.znear))
         fail(fmt::format("camera {} has an invalid znear/zfar (need 0 <= znear < zfar)", i));
     } else {
       fail(fmt::format("camera {} has unknown type '{}'", i, camera.type));
@@ -573,21 +807,35 @@ class GltfLoader {
     return out;
   }
 
+  // Index accessors stay integers throughout, sparse substitutions included (through float,
+  // 0xFFFFFFFF would be an undefined conversion and values above 2^24 would lose bits).
   std::vector<uint32_t> readIndices(int accessorIndex) const {
     const tinygltf::Accessor& accessor = m_model.accessors[size_t(accessorIndex)];
-    if (accessor.sparse.isSparse) {
-      const std::vector<float> values = readFloats(accessorIndex, 1);
-      std::vector<uint32_t> out(values.size());
-      for (size_t i = 0; i < values.size(); ++i) out[i] = static_cast<uint32_t>(values[i]);
-      return out;
-    }
     std::vector<uint32_t> out(accessor.count, 0u);
-    if (accessor.bufferView < 0) return out;
-    const tinygltf::BufferView& view = m_model.bufferViews[size_t(accessor.bufferView)];
-    const unsigned char* base = m_model.buffers[size_t(view.buffer)].data.data() + view.byteOffset + accessor.byteOffset;
     const size_t size = componentSize(accessor.componentType);
-    const size_t stride = view.byteStride ? view.byteStride : size;
-    for (size_t i = 0; i < accessor.count; ++i) out[i] = readUnsigned(base + i * stride, accessor.componentType);
+    if (accessor.bufferView >= 0) {
+      const tinygltf::BufferView& view = m_model.bufferViews[size_t(accessor.bufferView)];
+      const unsigned char* base =
+          m_model.buffers[size_t(view.buffer)].data.data() + view.byteOffset + accessor.byteOffset;
+      const size_t stride = view.byteStride ? view.byteStride : size;
+      for (size_t i = 0; i < accessor.count; ++i) out[i] = readUnsigned(base + i * stride, accessor.componentType);
+    }
+    if (accessor.sparse.isSparse) {
+      const auto& sparse = accessor.sparse;
+      const tinygltf::BufferView& indexView = m_model.bufferViews[size_t(sparse.indices.bufferView)];
+      const tinygltf::BufferView& valueView = m_model.bufferViews[size_t(sparse.values.bufferView)];
+      const unsigned char* indices =
+          m_model.buffers[size_t(indexView.buffer)].data.data() + indexView.byteOffset + sparse.indices.byteOffset;
+      const unsigned char* values =
+          m_model.buffers[size_t(valueView.buffer)].data.data() + valueView.byteOffset + sparse.values.byteOffset;
+      const size_t indexSize = componentSize(sparse.indices.componentType);
+      for (size_t s = 0; s < size_t(sparse.count); ++s) {
+        const uint32_t target = readUnsigned(indices + s * indexSize, sparse.indices.componentType);
+        if (target >= accessor.count)
+          fail(fmt::format("accessor {} sparse index {} >= count {}", accessorIndex, target, accessor.count));
+        out[target] = readUnsigned(values + s * size, accessor.componentType);
+      }
+    }
     return out;
   }
 
@@ -628,9 +876,15 @@ class GltfLoader {
       if (strength != source.extensions.end() && strength->second.IsObject() &&
           strength->second.Has("emissiveStrength") && strength->second.Get("emissiveStrength").IsNumber()) {
         const double value = strength->second.Get("emissiveStrength").GetNumberAsDouble();
-        if (!std::isfinite(value) || value < 0.0)
-          fail(fmt::format("material {} has an invalid emissiveStrength {}", i, value));
+        if (!finiteFloat(value) || value < 0.0)
+          fail(fmt::format("material {} has an invalid emissiveStrength {} (must be >= 0 and finite as a float)", i,
+                           value));
         material.emissiveStrength = static_cast<float>(value);
+        // Scene emission is emissiveFactor * emissiveStrength (collectEmissiveTriangles).
+        for (int c = 0; c < 3; ++c) {
+          if (!std::isfinite(material.emissiveFactor[c] * material.emissiveStrength))
+            fail(fmt::format("material {}: emissiveFactor times emissiveStrength overflows a float", i));
+        }
       }
       if (source.alphaMode == "MASK") {
         material.alphaMode = shared::kAlphaMask;
@@ -688,65 +942,48 @@ class GltfLoader {
   };
 
   // Decodes a glTF image to RGBA8 once; nullptr (and a warning) when it is missing or unreadable.
+  // PNG and JPEG only, told apart by their signatures (core/image_decode.h).
   const DecodedImage* decodedImage(int index) {
     if (auto it = m_images.find(index); it != m_images.end()) return it->second ? &*it->second : nullptr;
-    tinygltf::Image& image = m_model.images[size_t(index)];
+    const tinygltf::Image& image = m_model.images[size_t(index)];
     const std::string label = image.name.empty() ? (image.uri.empty() ? fmt::format("image {}", index)
                                                                        : fmt::format("image {} ({})", index, image.uri))
                                                  : fmt::format("image {} ({})", index, image.name);
-    std::string decodeError, decodeWarning;
-    if (image.image.empty() && image.bufferView >= 0) {
+    std::string problem;
+    const unsigned char* bytes = nullptr;
+    size_t size = 0;
+    std::vector<unsigned char> fileBytes;
+    if (image.bufferView >= 0) {
       const tinygltf::BufferView& view = m_model.bufferViews[size_t(image.bufferView)];
-      const unsigned char* bytes = m_model.buffers[size_t(view.buffer)].data.data() + view.byteOffset;
-      if (!tinygltf::LoadImageData(&image, index, &decodeError, &decodeWarning, 0, 0, bytes,
-                                   static_cast<int>(view.byteLength), nullptr))
-        image.image.clear();
-    } else if (image.image.empty() && !image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
-      const fs::path file = fs::path(m_path).parent_path() / percentDecode(image.uri);
-      std::vector<unsigned char> bytes;
-      if (!readFile(file, bytes) || bytes.empty()) {
-        decodeError = "file not found";
-      } else if (!tinygltf::LoadImageData(&image, index, &decodeError, &decodeWarning, 0, 0, bytes.data(),
-                                          static_cast<int>(bytes.size()), nullptr)) {
-        image.image.clear();
+      bytes = m_model.buffers[size_t(view.buffer)].data.data() + view.byteOffset;
+      size = view.byteLength;
+    } else if (auto data = m_dataUriImages.find(index); data != m_dataUriImages.end()) {
+      bytes = data->second.data();
+      size = data->second.size();
+    } else if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
+      if (!m_sandbox.read(percentDecode(image.uri), m_options.maxImageFileBytes, fileBytes, problem)) {
+        if (problem == std::strerror(ENOENT)) problem = "file not found";
+      } else {
+        bytes = fileBytes.data();
+        size = fileBytes.size();
       }
+    } else {
+      problem = "unsupported data URI (glTF images are image/png or image/jpeg)";
     }
     std::optional<DecodedImage> decoded;
-    const size_t texels = size_t(std::max(image.width, 0)) * size_t(std::max(image.height, 0));
-    const size_t bytesPerChannel = image.bits == 16 ? 2 : 1;
-    if (!image.image.empty() && image.component >= 1 && image.component <= 4 && texels > 0 &&
-        image.image.size() >= texels * size_t(image.component) * bytesPerChannel) {
-      decoded.emplace();
-      decoded->name = image.name.empty() ? image.uri : image.name;
-      decoded->width = uint32_t(image.width);
-      decoded->height = uint32_t(image.height);
-      decoded->rgba8.resize(texels * 4);
-      const size_t components = size_t(image.component);
-      for (size_t t = 0; t < texels; ++t) {
-        uint8_t rgba[4] = {0, 0, 0, 255};
-        for (size_t c = 0; c < components; ++c) {
-          const size_t offset = (t * components + c) * bytesPerChannel;
-          // 16-bit channels are native-endian uint16: keep the high byte.
-          uint8_t value = image.image[offset];
-          if (bytesPerChannel == 2) {
-            uint16_t wide;
-            std::memcpy(&wide, &image.image[offset], 2);
-            value = static_cast<uint8_t>(wide >> 8);
-          }
-          rgba[c] = value;
-        }
-        if (components <= 2) {  // grey (+ alpha)
-          rgba[3] = components == 2 ? rgba[1] : 255;
-          rgba[1] = rgba[2] = rgba[0];
-        }
-        std::memcpy(&decoded->rgba8[t * 4], rgba, 4);
+    if (bytes && problem.empty()) {
+      DecodedImage8 pixels;
+      if (decodeImageRgba8(bytes, size, m_options.imageLimits, pixels, problem)) {
+        decoded.emplace();
+        decoded->name = image.name.empty() ? image.uri : image.name;
+        decoded->width = pixels.width;
+        decoded->height = pixels.height;
+        decoded->rgba8 = std::move(pixels.rgba);
       }
-    } else if (!m_reportedImages.count(index)) {
-      warn(fmt::format("{} could not be loaded ({}); its textures are ignored", label,
-                       decodeError.empty() ? "no decodable data" : firstLine(decodeError)));
     }
-    image.image.clear();
-    image.image.shrink_to_fit();
+    if (!decoded)
+      warn(fmt::format("{} could not be loaded ({}); its textures are ignored", label,
+                       problem.empty() ? "no decodable data" : firstLine(problem)));
     auto [it, inserted] = m_images.emplace(index, std::move(decoded));
     (void)inserted;
     return it->second ? &*it->second : nullptr;
@@ -846,6 +1083,7 @@ class GltfLoader {
            type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
         fail(fmt::format("mesh {} primitive {}: index accessor {} must be SCALAR unsigned byte/short/int", m, p,
                          source.indices));
+      chargeGeometry(uint64_t(accessor.count) * sizeof(uint32_t), m, p);
       indices = readIndices(source.indices);
       for (uint32_t index : indices) {
         if (index >= vertexCount)
@@ -853,10 +1091,12 @@ class GltfLoader {
                            vertexCount, source.indices));
       }
     } else {
+      chargeGeometry(uint64_t(vertexCount) * sizeof(uint32_t), m, p);
       indices.resize(vertexCount);
       for (size_t i = 0; i < vertexCount; ++i) indices[i] = static_cast<uint32_t>(i);
     }
     if (mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+      if (indices.size() > 2) chargeGeometry(uint64_t(indices.size() - 2) * 3 * sizeof(uint32_t), m, p);
       std::vector<uint32_t> list;
       for (size_t i = 2; i < indices.size(); ++i) {
         if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
@@ -879,6 +1119,11 @@ class GltfLoader {
       return std::nullopt;
     }
 
+    // The attribute arrays read below (12 floats a vertex at most) and the vertices made.
+    const uint64_t outputVertices = normalAccessor >= 0 ? vertexCount : indices.size();
+    chargeGeometry(uint64_t(vertexCount) * 12 * sizeof(float) + outputVertices * sizeof(Vertex) +
+                       uint64_t(indices.size()) * sizeof(uint32_t),
+                   m, p);
     const std::vector<float> positions = readFloats(positionAccessor, 3);
     for (float value : positions) {
       if (!std::isfinite(value)) fail(fmt::format("mesh {} primitive {}: non-finite vertex position", m, p));
@@ -886,6 +1131,9 @@ class GltfLoader {
     const std::vector<float> normals = normalAccessor >= 0 ? readFloats(normalAccessor, 3) : std::vector<float>();
     const std::vector<float> tangents = tangentAccessor >= 0 ? readFloats(tangentAccessor, 4) : std::vector<float>();
     const std::vector<float> uvs = uvAccessor >= 0 ? readFloats(uvAccessor, 2) : std::vector<float>();
+    for (float value : uvs) {
+      if (!std::isfinite(value)) fail(fmt::format("mesh {} primitive {}: non-finite TEXCOORD_0", m, p));
+    }
 
     Primitive primitive;
     primitive.material = source.material >= 0 ? static_cast<uint32_t>(source.material) : defaultMaterialIndex();
@@ -943,6 +1191,38 @@ class GltfLoader {
       }
     }
     return primitive;
+  }
+
+  // Counts `bytes` of geometry against the budget before they are allocated.
+  void chargeGeometry(uint64_t bytes, size_t mesh, size_t primitive) {
+    const uint64_t budget = kExpansionSlack + kExpansionFactor * m_inputBytes;
+    m_outputBytes += bytes;
+    if (m_outputBytes > budget)
+      fail(fmt::format("mesh {} primitive {}: the geometry grows past {} MiB, {} times the file's size plus {} MiB "
+                       "(data reused by many primitives?)",
+                       mesh, primitive, budget >> 20, kExpansionFactor, kExpansionSlack >> 20));
+  }
+
+  // After the traversal: the emissive triangles collectEmissiveTriangles will make (one per
+  // instance of each emissive triangle) stay within the budget, and the world-space extent of
+  // the scene is finite (finite positions times finite transforms can still overflow a float).
+  void checkSceneExtent() {
+    uint64_t emissive = 0;
+    for (const Instance& instance : m_scene.instances) {
+      for (const Primitive& primitive : m_scene.meshes[instance.mesh].primitives) {
+        const Material& material = m_scene.materials[primitive.material];
+        if (glm::any(glm::greaterThan(material.emissiveFactor * material.emissiveStrength, glm::vec3(0.0f))))
+          emissive += primitive.triangleCount();
+      }
+    }
+    const uint64_t budget = kExpansionSlack + kExpansionFactor * m_inputBytes;
+    if (m_outputBytes + emissive * sizeof(EmissiveTriangle) > budget)
+      fail(fmt::format("{} emissive triangles over all instances: more than the {} MiB geometry budget", emissive,
+                       budget >> 20));
+    const Bounds bounds = m_scene.bounds();
+    const glm::vec3 extent = bounds.extent();
+    if (!std::isfinite(extent.x) || !std::isfinite(extent.y) || !std::isfinite(extent.z))
+      fail("the scene's world-space extent is not finite (positions times node transforms overflow a float)");
   }
 
   // ---- Nodes ---------------------------------------------------------------------------------
@@ -1081,8 +1361,15 @@ class GltfLoader {
     m_scene.punctualLights.push_back(light);
   }
 
-  std::string m_path;
-  std::string m_fileName;  // prefix of every message
+  std::string m_source;     // Scene::source
+  std::string m_fileName;   // prefix of every message
+  std::vector<unsigned char> m_bytes;  // the file, until parse() is done with it
+  bool m_binaryByName = false;         // the name ends in .glb
+  const LoadOptions& m_options;
+  FileSandbox m_sandbox;
+  uint64_t m_inputBytes = 0;     // the file and its external buffers
+  uint64_t m_outputBytes = 0;    // geometry made so far (chargeGeometry)
+  std::map<int, std::vector<unsigned char>> m_dataUriImages;  // encoded bytes of data-URI images
   tinygltf::Model m_model;
   Scene m_scene;
   bool m_quantized = false;  // KHR_mesh_quantization: integer positions/normals allowed
@@ -1091,25 +1378,49 @@ class GltfLoader {
   bool m_needsDefaultMaterial = false;
   std::map<std::pair<int, bool>, int> m_textureMap;       // (glTF texture, sRGB) -> Scene texture
   std::map<int, std::optional<DecodedImage>> m_images;    // glTF image -> RGBA8 (nullopt: unusable)
-  std::set<int> m_reportedImages;                         // images whose failure is already a warning
 };
 
 }  // namespace
 
-Scene loadGltf(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Scene loadGltfBytes(std::vector<unsigned char> bytes, const std::string& source, const std::string& fileName,
+                    const fs::path& baseDir, bool binaryByName, const LoadOptions& options) {
   Scene scene;
   try {
-    scene = GltfLoader(path).load();
+    scene = GltfLoader(std::move(bytes), source, fileName, baseDir.empty() ? fs::path(".") : baseDir, binaryByName,
+                       options)
+                .load();
   } catch (const Error&) {
     throw;
   } catch (const std::bad_alloc&) {
-    throw Error(fs::path(path).filename().string() + ": out of memory while loading");
+    throw Error(fileName + ": out of memory while loading");
   } catch (const std::exception& e) {
-    throw Error(fs::path(path).filename().string() + ": " + firstLine(e.what()));
+    throw Error(fileName + ": " + firstLine(e.what()));
   }
   if (options.sortTriangles) sortTrianglesMorton(scene);
   collectEmissiveTriangles(scene);
   return scene;
+}
+
+}  // namespace
+
+Scene loadGltf(const std::string& path, const LoadOptions& options) {
+  const std::string fileName = fs::path(path).filename().string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(fileName + ": file not found");
+  std::vector<unsigned char> bytes;
+  std::string why;
+  if (!readRegularFile(path, options.maxFileBytes, bytes, why)) throw Error(fileName + ": cannot read the file (" + why + ")");
+  const bool binaryByName = lowercase(fs::path(path).extension().string()) == ".glb";
+  return loadGltfBytes(std::move(bytes), path, fileName, fs::path(path).parent_path(), binaryByName, options);
+}
+
+Scene loadGltfFromMemory(const unsigned char* data, size_t size, const std::string& name, const std::string& baseDir,
+                         const LoadOptions& options) {
+  const bool binaryByName = lowercase(fs::path(name).extension().string()) == ".glb";
+  return loadGltfBytes(std::vector<unsigned char>(data, data + size), name, name, fs::path(baseDir), binaryByName,
+                       options);
 }
 
 }  // namespace restir::scene

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
+#include <limits>
 
 #include "core/error.h"
 #include "scene/geometry.h"
@@ -24,10 +24,22 @@ uint32_t expandBits10(uint32_t v) {
   return v;
 }
 
-// 30-bit Morton code of a point with coordinates in [0,1].
-uint32_t morton3(const glm::vec3& unit) {
-  const glm::uvec3 q = glm::uvec3(glm::clamp(unit * 1024.0f, glm::vec3(0.0f), glm::vec3(1023.0f)));
-  return (expandBits10(q.x) << 2) | (expandBits10(q.y) << 1) | expandBits10(q.z);
+// 30-bit Morton code of a point with coordinates in [0,1]. Out-of-range values clamp; a NaN
+// (which no loaded position produces: the loader rejects non-finite ones) maps to 0 rather than
+// reaching an undefined float-to-integer conversion.
+uint32_t morton3(const glm::dvec3& unit) {
+  auto quantize = [](double v) {
+    const double scaled = v * 1024.0;
+    return scaled > 0.0 ? uint32_t(std::min(scaled, 1023.0)) : 0u;
+  };
+  return (expandBits10(quantize(unit.x)) << 2) | (expandBits10(quantize(unit.y)) << 1) | expandBits10(quantize(unit.z));
+}
+
+// A triangle's centroid in double precision: three corners near +-3.4e38 would overflow a
+// float sum, and the box extent (max - min) up to twice that.
+glm::dvec3 centroidOf(const std::vector<Vertex>& vertices, const uint32_t* corner) {
+  return (glm::dvec3(vertices[corner[0]].position) + glm::dvec3(vertices[corner[1]].position) +
+          glm::dvec3(vertices[corner[2]].position)) / 3.0;
 }
 
 void sortPrimitive(Primitive& primitive, std::vector<uint64_t>& keys, std::vector<uint32_t>& sorted) {
@@ -35,21 +47,20 @@ void sortPrimitive(Primitive& primitive, std::vector<uint64_t>& keys, std::vecto
   if (triangles < 2) return;
   const std::vector<Vertex>& vertices = primitive.vertices;
   const std::vector<uint32_t>& indices = primitive.indices;
-  Bounds box;
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
   for (size_t t = 0; t < triangles; ++t) {
-    const glm::vec3 centroid = (vertices[indices[3 * t]].position + vertices[indices[3 * t + 1]].position +
-                                vertices[indices[3 * t + 2]].position) / 3.0f;
-    box.extend(centroid);
+    const glm::dvec3 centroid = centroidOf(vertices, &indices[3 * t]);
+    lo = glm::min(lo, centroid);
+    hi = glm::max(hi, centroid);
   }
-  const glm::vec3 extent = box.extent();
-  const glm::vec3 scale(extent.x > 0.0f ? 1.0f / extent.x : 0.0f, extent.y > 0.0f ? 1.0f / extent.y : 0.0f,
-                        extent.z > 0.0f ? 1.0f / extent.z : 0.0f);
+  const glm::dvec3 extent = hi - lo;
+  const glm::dvec3 scale(extent.x > 0.0 ? 1.0 / extent.x : 0.0, extent.y > 0.0 ? 1.0 / extent.y : 0.0,
+                         extent.z > 0.0 ? 1.0 / extent.z : 0.0);
   keys.resize(triangles);
   for (size_t t = 0; t < triangles; ++t) {
-    const glm::vec3 centroid = (vertices[indices[3 * t]].position + vertices[indices[3 * t + 1]].position +
-                                vertices[indices[3 * t + 2]].position) / 3.0f;
+    const glm::dvec3 centroid = centroidOf(vertices, &indices[3 * t]);
     // (code, original index): sorting the 64-bit keys is a stable sort by code.
-    keys[t] = (uint64_t(morton3((centroid - box.min) * scale)) << 32) | uint64_t(t);
+    keys[t] = (uint64_t(morton3((centroid - lo) * scale)) << 32) | uint64_t(t);
   }
   std::sort(keys.begin(), keys.end());
   sorted.resize(indices.size());

@@ -1,8 +1,11 @@
 // Scene loading entry points: glTF 2.0 files (.gltf, .glb) and the built-in scenes.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
+#include "core/image_decode.h"
 #include "scene/scene.h"
 
 namespace restir::scene {
@@ -10,10 +13,18 @@ namespace restir::scene {
 struct LoadOptions {
   uint32_t builtinLights = 0;  // builtin:many-lights: number of emissive triangles (0 = its default)
   bool sortTriangles = true;   // Morton-order the triangles of each primitive (see sortTrianglesMorton)
+  // External files (buffer and image URIs, %-decoded) must resolve inside the scene file's
+  // folder, symbolic links followed; true (--allow-outside-uris) lifts that, for scenes that
+  // share data with others through "../" paths.
+  bool allowOutsideUris = false;
+  uint64_t maxFileBytes = uint64_t(2) << 30;         // the scene file and each external buffer
+  uint64_t maxImageFileBytes = uint64_t(256) << 20;  // each external image file
+  ImageLimits imageLimits;                           // decoded texture size (core/image_decode.h)
 };
 
 // "builtin:NAME" or a path to a .gltf/.glb. Throws restir::Error("<file>: <problem>") on bad
-// input; warnings (missing texture, unsupported optional extension) go to Scene::warnings.
+// input, hostile input included (docs/reliability.md); warnings (missing texture, unsupported
+// optional extension) go to Scene::warnings.
 Scene loadScene(const std::string& spec, const LoadOptions& options = {});
 
 // What loadGltf produces from a file (every index and byte range is validated first):
@@ -33,6 +44,11 @@ Scene loadScene(const std::string& spec, const LoadOptions& options = {});
 // - punctualLights: one per node with a KHR_lights_punctual light, in traversal order.
 // A file with no triangles at all is an error; emissive triangles are collected at the end.
 Scene loadGltf(const std::string& path, const LoadOptions& options = {});
+
+// loadGltf on bytes in memory (the fuzz target): a name ending in .glb, or the GLB magic, means
+// binary; `name` prefixes the messages and becomes Scene::source; URIs resolve in `baseDir`.
+Scene loadGltfFromMemory(const unsigned char* data, size_t size, const std::string& name, const std::string& baseDir,
+                         const LoadOptions& options = {});
 
 // Names accepted after "builtin:".
 std::vector<std::string> builtinSceneNames();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -142,7 +143,8 @@ DeviceInfo describe(VkPhysicalDevice pd, uint32_t index) {
   return info;
 }
 
-VkInstance createInstance(bool validation, const std::vector<const char*>& extra, bool& debugUtils) {
+VkInstance createInstance(bool validation, bool syncValidation, const std::vector<const char*>& extra,
+                          bool& debugUtils) {
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "restir";
   app.applicationVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
@@ -162,6 +164,16 @@ VkInstance createInstance(bool validation, const std::vector<const char*>& extra
     debugUtils = true;
   }
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  // Synchronization validation: the layer's VK_EXT_validation_features (layers up to 1.3.2xx;
+  // newer ones accept it too, alongside VK_EXT_layer_settings).
+  const VkValidationFeatureEnableEXT syncEnable = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  if (validation && syncValidation) {
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = &syncEnable;
+    info.pNext = &features;
+    extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+  }
   info.pApplicationInfo = &app;
   info.enabledLayerCount = uint32_t(layers.size());
   info.ppEnabledLayerNames = layers.data();
@@ -193,7 +205,7 @@ std::string lower(std::string s) {
 
 std::vector<DeviceInfo> listDevices() {
   bool debugUtils = false;
-  VkInstance instance = createInstance(false, {}, debugUtils);
+  VkInstance instance = createInstance(false, false, {}, debugUtils);
   std::vector<DeviceInfo> infos;
   auto devices = physicalDevices(instance);
   for (uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describe(devices[i], i));
@@ -207,6 +219,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(VkDebugUtilsMessageSeverit
                                                       void* user) {
   auto* self = static_cast<Context*>(user);
   const char* kind = "info";
+  if (data->pMessageIdName && std::strncmp(data->pMessageIdName, "SYNC-HAZARD", 11) == 0)
+    self->m_syncHazards.fetch_add(1);
   if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) {
     self->m_validationErrors.fetch_add(1);
     kind = "error";
@@ -220,10 +234,18 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(VkDebugUtilsMessageSeverit
   return VK_FALSE;
 }
 
+// RESTIR_SYNC_VALIDATION=1 (or any value but 0 and empty).
+static bool syncValidationFromEnvironment() {
+  const char* value = std::getenv("RESTIR_SYNC_VALIDATION");
+  return value && *value && std::strcmp(value, "0") != 0;
+}
+
 Context::Context(const ContextOptions& options)
-    : m_validation(options.validation), m_printValidation(options.printValidationMessages) {
+    : m_validation(options.validation),
+      m_printValidation(options.printValidationMessages),
+      m_syncValidation(options.validation && (options.syncValidation || syncValidationFromEnvironment())) {
   bool debugUtils = false;
-  m_instance = createInstance(options.validation, options.instanceExtensions, debugUtils);
+  m_instance = createInstance(options.validation, m_syncValidation, options.instanceExtensions, debugUtils);
   try {
     if (debugUtils) {
       auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
@@ -287,11 +309,14 @@ Context::Context(const ContextOptions& options)
     // Properties.
     m_rtProperties.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_PROPERTIES_KHR;
     m_asProperties.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_PROPERTIES_KHR;
+    VkPhysicalDeviceMaintenance3Properties maintenance3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
     m_rtProperties.pNext = &m_asProperties;
+    m_asProperties.pNext = &maintenance3;
     VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     props2.pNext = &m_rtProperties;
     vkGetPhysicalDeviceProperties2(m_physicalDevice, &props2);
     m_properties = props2.properties;
+    m_maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
     m_rtProperties.pNext = nullptr;
     m_asProperties.pNext = nullptr;
     vkGetPhysicalDeviceMemoryProperties(m_physicalDevice, &m_memoryProperties);

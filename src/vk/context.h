@@ -18,6 +18,11 @@ struct ContextOptions {
   std::vector<const char*> instanceExtensions;  // extra (e.g. surface extensions for the viewer)
   std::vector<const char*> deviceExtensions;    // extra (e.g. VK_KHR_swapchain)
   bool printValidationMessages = true;          // print each validation error/warning to stderr
+  // With `validation`: also the layer's synchronization validation (VK_EXT_validation_features),
+  // which reports missing or insufficient barriers as SYNC-HAZARD-* errors. The environment
+  // variable RESTIR_SYNC_VALIDATION=1 turns it on for every validated context (the suite's
+  // sync-validation run of the GPU tests uses that).
+  bool syncValidation = false;
 };
 
 // What `restir devices` prints: one row per physical device.
@@ -68,6 +73,9 @@ class Context {
   const VkPhysicalDeviceRayTracingPipelinePropertiesKHR& rayTracingProperties() const { return m_rtProperties; }
   const VkPhysicalDeviceAccelerationStructurePropertiesKHR& accelProperties() const { return m_asProperties; }
   float timestampPeriodNs() const { return m_properties.limits.timestampPeriod; }
+  const VkPhysicalDeviceMemoryProperties& memoryProperties() const { return m_memoryProperties; }
+  // The largest single allocation the driver promises to serve (Vulkan 1.1 maintenance3), bytes.
+  VkDeviceSize maxMemoryAllocationSize() const { return m_maxMemoryAllocationSize; }
 
   // Memory type with all `required` property flags among `typeBits`; ~0u if none.
   uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required) const;
@@ -78,7 +86,10 @@ class Context {
   // Validation errors seen so far (0 when validation is off).
   uint32_t validationErrorCount() const { return m_validationErrors.load(); }
   uint32_t validationWarningCount() const { return m_validationWarnings.load(); }
+  // Messages whose id starts with SYNC-HAZARD (counted among the errors too).
+  uint32_t syncHazardCount() const { return m_syncHazards.load(); }
   bool validationEnabled() const { return m_validation; }
+  bool syncValidationEnabled() const { return m_syncValidation; }
 
   void setName(uint64_t handle, VkObjectType type, const std::string& name) const;
 
@@ -100,12 +111,15 @@ class Context {
   VkPhysicalDeviceMemoryProperties m_memoryProperties{};
   VkPhysicalDeviceRayTracingPipelinePropertiesKHR m_rtProperties{};
   VkPhysicalDeviceAccelerationStructurePropertiesKHR m_asProperties{};
+  VkDeviceSize m_maxMemoryAllocationSize = ~VkDeviceSize(0);
   ExtensionFunctions m_ext;
   DeviceInfo m_info;
   bool m_validation = false;
   bool m_printValidation = true;
   std::atomic<uint32_t> m_validationErrors{0};
   std::atomic<uint32_t> m_validationWarnings{0};
+  std::atomic<uint32_t> m_syncHazards{0};
+  bool m_syncValidation = false;
 };
 
 }  // namespace restir::vk

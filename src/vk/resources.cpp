@@ -12,6 +12,8 @@
 namespace restir::vk {
 namespace {
 
+std::string mebibytes(VkDeviceSize bytes) { return fmt::format("{:.1f} MiB", double(bytes) / (1024.0 * 1024.0)); }
+
 VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, MemoryUsage usage,
                         bool deviceAddress, const std::string& name) {
   VkMemoryPropertyFlags want = 0;
@@ -34,6 +36,16 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, Mem
   uint32_t type = ctx.findMemoryType(req.memoryTypeBits, want);
   if (type == ~0u) type = ctx.findMemoryType(req.memoryTypeBits, fallback);
   if (type == ~0u) throw Error(fmt::format("{}: no suitable GPU memory type", name));
+  // Requests that cannot fit are refused here, with the resource's name, before the driver sees
+  // them (an allocation larger than its heap is invalid usage, not just a failure).
+  const VkPhysicalDeviceMemoryProperties& memory = ctx.memoryProperties();
+  const VkDeviceSize heapSize = memory.memoryHeaps[memory.memoryTypes[type].heapIndex].size;
+  if (req.size > heapSize)
+    throw Error(fmt::format("{}: {} does not fit in GPU memory (the whole heap is {})", name, mebibytes(req.size),
+                            mebibytes(heapSize)));
+  if (req.size > ctx.maxMemoryAllocationSize())
+    throw Error(fmt::format("{}: {} does not fit in one GPU allocation (the device's limit is {})", name,
+                            mebibytes(req.size), mebibytes(ctx.maxMemoryAllocationSize())));
   VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
   flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
   VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
@@ -42,9 +54,7 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, Mem
   info.memoryTypeIndex = type;
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkResult r = vkAllocateMemory(ctx.device(), &info, nullptr, &memory);
-  if (r != VK_SUCCESS) {
-    fail(r, fmt::format("allocating {:.1f} MiB for {}", double(req.size) / (1024.0 * 1024.0), name));
-  }
+  if (r != VK_SUCCESS) fail(r, fmt::format("allocating {} for {}", mebibytes(req.size), name));
   return memory;
 }
 
@@ -63,7 +73,8 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
   info.size = size > 0 ? size : 16;
   info.usage = usage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  check(vkCreateBuffer(ctx.device(), &info, nullptr, &m_buffer), "vkCreateBuffer");
+  if (const VkResult r = vkCreateBuffer(ctx.device(), &info, nullptr, &m_buffer); r != VK_SUCCESS)
+    fail(r, fmt::format("creating {} ({})", name, mebibytes(info.size)));
   try {
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device(), m_buffer, &req);
@@ -127,6 +138,10 @@ Buffer uploadBuffer(const Context& ctx, const void* data, VkDeviceSize size, VkB
 Image::Image(const Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
              const std::string& name)
     : m_ctx(&ctx), m_format(format), m_width(width), m_height(height) {
+  const uint32_t maxSide = ctx.properties().limits.maxImageDimension2D;
+  if (width == 0 || height == 0 || width > maxSide || height > maxSide)
+    throw Error(fmt::format("{}: {} x {} pixels does not fit the device's images (1 to {} pixels a side)", name, width,
+                            height, maxSide));
   VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   info.imageType = VK_IMAGE_TYPE_2D;
   info.format = format;
@@ -138,7 +153,8 @@ Image::Image(const Context& ctx, uint32_t width, uint32_t height, VkFormat forma
   info.usage = usage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  check(vkCreateImage(ctx.device(), &info, nullptr, &m_image), "vkCreateImage");
+  if (const VkResult r = vkCreateImage(ctx.device(), &info, nullptr, &m_image); r != VK_SUCCESS)
+    fail(r, fmt::format("creating {} ({} x {})", name, width, height));
   try {
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device(), m_image, &req);
