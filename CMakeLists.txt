@@ -22,6 +22,9 @@ set(RESTIR_THIRD_PARTY_INCLUDES /usr/include/stb)
 
 set(RESTIR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers -Werror)
 
+# RESTIR_SANITIZE=ON: the clang ASan + UBSan build with the fuzz target (cmake/sanitize.cmake).
+include(cmake/sanitize.cmake)
+
 # ---- Shaders: compiled by glslc at build time, embedded as uint32_t arrays --------------------
 file(GLOB_RECURSE RESTIR_SHADER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/passes/*.rgen ${CMAKE_SOURCE_DIR}/src/passes/*.rchit

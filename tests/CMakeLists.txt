@@ -31,3 +31,8 @@ gtest_discover_tests(restir_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gpu
 
 # The viewer (restir view) under Xvfb; label viewer.
 add_subdirectory(viewer)
+
+# The sanitizer and fuzz tests (cmake/sanitize.cmake) and the GPU tests under synchronization
+# validation (cmake/sync_validation.cmake).
+restir_add_sanitizer_and_fuzz_tests()
+include(${CMAKE_SOURCE_DIR}/cmake/sync_validation.cmake)

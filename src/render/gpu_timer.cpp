@@ -8,7 +8,8 @@
 
 namespace restir::render {
 
-GpuTimer::GpuTimer(const vk::Context& ctx, uint32_t maxScopes) : m_ctx(ctx), m_maxScopes(maxScopes) {
+GpuTimer::GpuTimer(const vk::Context& ctx, uint32_t maxScopes, size_t maxHistoryFrames)
+    : m_ctx(ctx), m_maxScopes(maxScopes), m_maxHistoryFrames(std::max<size_t>(maxHistoryFrames, 1)) {
   VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   info.queryType = VK_QUERY_TYPE_TIMESTAMP;
   info.queryCount = 2 * maxScopes;
@@ -55,7 +56,7 @@ void GpuTimer::collect() {
       } else {
         // Allocate and touch the whole ring now (resize writes every element), then empty it:
         // the capacity stays, so later samples land in memory that is already resident.
-        storage.resize(kMaxHistoryFrames);
+        storage.resize(m_maxHistoryFrames);
         storage.clear();
       }
       m_history.push_back({m_scopes[i], std::move(storage)});
@@ -63,12 +64,12 @@ void GpuTimer::collect() {
       it = m_history.end() - 1;
     }
     std::vector<double>& samples = it->milliseconds;
-    if (samples.size() < kMaxHistoryFrames) {
+    if (samples.size() < m_maxHistoryFrames) {
       samples.push_back(ms);
     } else {
       size_t& oldest = m_oldest[size_t(it - m_history.begin())];
       samples[oldest] = ms;
-      oldest = (oldest + 1) % kMaxHistoryFrames;
+      oldest = (oldest + 1) % m_maxHistoryFrames;
     }
   }
   m_scopes.clear();

@@ -12,7 +12,13 @@ namespace restir::render {
 
 class GpuTimer {
  public:
-  explicit GpuTimer(const vk::Context& ctx, uint32_t maxScopes = 32);
+  // Frames of history kept per pass: `restir render --stats` and `restir bench` summarise all
+  // frames of runs up to this long. 128 KiB a pass, allocated (and touched) when the pass first
+  // appears, so the resident memory does not grow frame by frame.
+  static constexpr size_t kMaxHistoryFrames = 16384;
+
+  // maxHistoryFrames: samples kept per pass (kMaxHistoryFrames unless a test wants fewer).
+  explicit GpuTimer(const vk::Context& ctx, uint32_t maxScopes = 32, size_t maxHistoryFrames = kMaxHistoryFrames);
   ~GpuTimer();
   GpuTimer(const GpuTimer&) = delete;
   GpuTimer& operator=(const GpuTimer&) = delete;
@@ -21,14 +27,9 @@ class GpuTimer {
   void begin(VkCommandBuffer cmd, const std::string& name);
   void end(VkCommandBuffer cmd);
   // After the frame's work completed: appends each scope's time to its history. A history
-  // holds the latest kMaxHistoryFrames samples: once full, each new sample replaces the oldest
+  // holds the latest maxHistoryFrames samples: once full, each new sample replaces the oldest
   // (the samples' order is then rotated; the summary statistics do not depend on it).
   void collect();
-
-  // Frames of history kept per pass: `restir render --stats` and `restir bench` summarise all
-  // frames of runs up to this long. 128 KiB a pass, allocated (and touched) when the pass first
-  // appears, so the resident memory does not grow frame by frame.
-  static constexpr size_t kMaxHistoryFrames = 16384;
 
   const std::vector<PassTiming>& history() const { return m_history; }
   // Empties the histories; their storage is kept for the passes of the next frames.
@@ -38,6 +39,7 @@ class GpuTimer {
   const vk::Context& m_ctx;
   VkQueryPool m_pool = VK_NULL_HANDLE;
   uint32_t m_maxScopes;
+  size_t m_maxHistoryFrames;
   std::vector<std::string> m_scopes;  // this frame's, in order
   bool m_open = false;
   std::vector<PassTiming> m_history;

@@ -38,8 +38,8 @@ VkDeviceMemory allocate(const Context& ctx, const VkMemoryRequirements& req, Mem
   if (type == ~0u) throw Error(fmt::format("{}: no suitable GPU memory type", name));
   // Requests that cannot fit are refused here, with the resource's name, before the driver sees
   // them (an allocation larger than its heap is invalid usage, not just a failure).
-  const VkPhysicalDeviceMemoryProperties& memory = ctx.memoryProperties();
-  const VkDeviceSize heapSize = memory.memoryHeaps[memory.memoryTypes[type].heapIndex].size;
+  const VkPhysicalDeviceMemoryProperties& properties = ctx.memoryProperties();
+  const VkDeviceSize heapSize = properties.memoryHeaps[properties.memoryTypes[type].heapIndex].size;
   if (req.size > heapSize)
     throw Error(fmt::format("{}: {} does not fit in GPU memory (the whole heap is {})", name, mebibytes(req.size),
                             mebibytes(heapSize)));
