@@ -127,7 +127,7 @@ class FileSandbox {
       return false;
     }
     if (path.is_absolute() && !m_options.allowOutsideUris) {
-      error = fmt::format("'{}' is an absolute path (allowed with --allow-outside-uris)", path.string());
+      error = "is an absolute path (allowed with --allow-outside-uris)";
       return false;
     }
     std::error_code ec;
@@ -137,8 +137,7 @@ class FileSandbox {
     const auto [rootEnd, pathEnd] = std::mismatch(m_root.begin(), m_root.end(), resolved.begin(), resolved.end());
     (void)pathEnd;
     if (rootEnd != m_root.end()) {
-      error = fmt::format("'{}' resolves outside the scene's folder (allowed with --allow-outside-uris)",
-                          path.string());
+      error = "resolves outside the scene's folder (allowed with --allow-outside-uris)";
       return false;
     }
     return true;

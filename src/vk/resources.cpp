@@ -1,6 +1,7 @@
 // Buffers, images, staging uploads and barriers.
 #include "vk/resources.h"
 
+#include <algorithm>
 #include <cstring>
 #include <utility>
 
@@ -69,6 +70,14 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
                                          VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR;
   const bool deviceAddress = (usage & addressable) != 0;
   if (deviceAddress) usage |= VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+  // Larger than every heap: refused with its name before the driver is asked.
+  const VkPhysicalDeviceMemoryProperties& properties = ctx.memoryProperties();
+  VkDeviceSize largestHeap = 0;
+  for (uint32_t i = 0; i < properties.memoryHeapCount; ++i)
+    largestHeap = std::max(largestHeap, properties.memoryHeaps[i].size);
+  if (size > largestHeap)
+    throw Error(fmt::format("{}: {} does not fit in GPU memory (the largest heap is {})", name, mebibytes(size),
+                            mebibytes(largestHeap)));
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   info.size = size > 0 ? size : 16;
   info.usage = usage;

@@ -67,15 +67,26 @@ TEST_F(CliHostile, FullDeviceAsTheOutputIsAnError) {
   expectOneLineError(restir(small() + "--out " + path("full.exr").string()), "cannot write (No space left on device)");
 }
 
+// Through `compare --heatmap`, which writes a PNG without Vulkan: lavapipe backs device memory
+// with memfd files, which RLIMIT_FSIZE limits too (it then dies of SIGBUS while allocating;
+// docs/reliability.md), so a render cannot run under a small `ulimit -f`.
 TEST_F(CliHostile, FileSizeLimitLeavesThePreviousOutputAndNoPartialFile) {
-  const std::string out = write("o.exr", "the previous render");
-  // 256 x 256 RGBA float is 1 MiB before ZIP; `ulimit -f 8` allows 4 or 8 KiB (512- or
-  // 1024-byte blocks, by shell).
-  const RunResult r = restir("render --scene builtin:plane --width 256 --height 256 --quiet --out " + out,
-                             "ulimit -f 8; ");
-  expectOneLineError(r, "o.exr: cannot write (File too large)");
-  std::ifstream file(out);
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()), "the previous render");
+  ImageF a(256, 256), b(256, 256);
+  for (size_t i = 0; i < a.rgba.size(); ++i) {
+    a.rgba[i] = float(i % 97) / 97.0f;  // a heat map of 256 x 256 varied pixels: far beyond 8 KiB
+    b.rgba[i] = float(i % 89) / 89.0f;
+  }
+  writeExr(path("a.exr").string(), a);
+  writeExr(path("b.exr").string(), b);
+  const std::string heatmap = write("heat.png", "the previous heat map");
+  // stdout (the metrics) discarded, stderr kept.
+  const RunResult r = runCommand("ulimit -f 8; { timeout 60 " + std::string(RESTIR_BINARY) + " compare " +
+                                 path("a.exr").string() + " " + path("b.exr").string() + " --heatmap " + heatmap +
+                                 " 2>&1 1>/dev/null; }");
+  expectOneLineError(r, "heat.png: cannot write (File too large)");
+  std::ifstream file(heatmap);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()),
+            "the previous heat map");
   EXPECT_EQ(filesContaining(".tmp-"), 0u);
 }
 

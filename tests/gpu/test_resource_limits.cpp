@@ -1,4 +1,4 @@
-// Device resources that cannot exist (issue 14): a buffer larger than the GPU's memory heap and
+// Device resources that cannot exist (issue 14): a buffer larger than every GPU memory heap and
 // an image wider than the device allows fail with one line naming the resource, before the
 // driver sees the request (so the validation layer sees no invalid call either), and the
 // per-pass timing history keeps a bounded number of frames.
@@ -35,7 +35,7 @@ TEST_F(ResourceLimits, BufferLargerThanTheMemoryHeapNamesItself) {
                       "absurd test buffer");
   });
   EXPECT_EQ(message.rfind("absurd test buffer: ", 0), 0u) << message;
-  EXPECT_NE(message.find("does not fit in"), std::string::npos) << message;
+  EXPECT_NE(message.find("does not fit in GPU memory (the largest heap is"), std::string::npos) << message;
 }
 
 TEST_F(ResourceLimits, ImageWiderThanTheDeviceAllowsNamesItself) {
