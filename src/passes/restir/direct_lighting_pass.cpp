@@ -59,9 +59,21 @@ DirectLightingPass::DirectLightingPass(const vk::Context& ctx, const render::Gpu
   m_reservoirs = vk::Buffer(ctx, pixels * shared::kReservoirSlices * sizeof(shared::PackedReservoir),
                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                             vk::MemoryUsage::DeviceLocal, "reservoirs");
-  const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  const VkImageUsageFlags usage =
+      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
   m_debug = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct debug");
   m_direct = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct");
+  // GENERAL and black from the start: with --direct preview or in reference mode this pass never
+  // records, and the direct / shadowed / reservoir AOVs read these images as they are.
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    const VkClearColorValue black{};
+    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    for (const vk::Image* image : {&m_debug, &m_direct}) {
+      vk::transitionImage(cmd, image->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+      vkCmdClearColorImage(cmd, image->handle(), VK_IMAGE_LAYOUT_GENERAL, &black, 1, &range);
+    }
+  });
+  m_imagesInitialised = true;
 
   const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
   m_set = vk::DescriptorSet(ctx,
