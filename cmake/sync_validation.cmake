@@ -6,11 +6,12 @@
 #
 # The whole GPU suite twice would double its ~15 minutes, so this is a subset that still records
 # every pass and every barrier path: SyncValidation.* (each pipeline configuration, a moving
-# camera and object), the soak (all passes on over 3000 moving frames), G-buffer, motion vectors,
+# camera and object; it enables synchronization validation itself, so it runs in the plain GPU
+# run too), G-buffer, motion vectors,
 # direct-lighting AOVs and spatial reuse, the indirect furnace, accumulation with camera cuts,
 # SVGF's temporal tests, the resource limits, and the CLI's validated render and reference modes.
 set(RESTIR_SYNC_VALIDATION_FILTER
-    "SyncValidation.*:Soak.*:DefaultScene.*:GBuffer.*:MotionVectors.*:DirectAov.*:DirectSpatialReuse.*:IndirectFurnace.ThreeBounces*:IndirectFurnace.ManyBounces*:Accumulation.NoGhost*:Accumulation.CameraCut*:Denoise.Svgf*:ResourceLimits.*:Cli.RendersDefaultSceneToPngAndExr:CliIndirect.ReferenceModeIsDeterministicForASeed"
+    "SyncValidation.*:DefaultScene.*:GBuffer.*:MotionVectors.*:DirectAov.*:DirectSpatialReuse.*:IndirectFurnace.ThreeBounces*:IndirectFurnace.ManyBounces*:Accumulation.NoGhost*:Accumulation.CameraCut*:Denoise.Svgf*:ResourceLimits.*:Cli.RendersDefaultSceneToPngAndExr:CliIndirect.ReferenceModeIsDeterministicForASeed"
     CACHE STRING "gtest filter of the GPU tests run again under synchronization validation")
 if(TARGET restir_gpu_tests AND NOT RESTIR_SANITIZE)
   add_test(NAME syncval.gpu_subset COMMAND restir_gpu_tests --gtest_filter=${RESTIR_SYNC_VALIDATION_FILTER})
