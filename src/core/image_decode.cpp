@@ -2,6 +2,7 @@
 // stb_image (built for PNG and JPEG only, in third_party_impl.cpp).
 #include "core/image_decode.h"
 
+#include <algorithm>
 #include <climits>
 #include <cstring>
 #include <memory>
@@ -18,12 +19,59 @@ const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0
 
 const char* formatName(ImageFormat format) { return format == ImageFormat::Png ? "PNG" : "JPEG"; }
 
+// The marker segments of a JPEG, checked where stb_image 2.27 (Debian's) trusts them: a DHT
+// (Huffman table) segment whose 16 code-length counts add up to more than 256 makes
+// stbi__build_huffman write past its 257-entry size table (found by fuzz/fuzz_scene.cpp).
+// Entropy-coded data after each SOS is skipped to the next marker (progressive files define
+// tables between scans). Returns "" or the reason. Truncation is left to stb, which reads zeros
+// past the end.
+std::string jpegSegmentError(const unsigned char* bytes, size_t size) {
+  size_t pos = 2;  // after SOI
+  while (pos + 1 < size) {
+    if (bytes[pos] != 0xFF) {  // stb skips bytes between segments up to the next 0xFF; so do we
+      ++pos;
+      continue;
+    }
+    while (pos + 1 < size && bytes[pos + 1] == 0xFF) ++pos;  // fill bytes
+    if (pos + 1 >= size) break;
+    const uint8_t marker = bytes[pos + 1];
+    pos += 2;
+    if (marker == 0xD9) break;                                          // EOI
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;  // no length
+    if (pos + 2 > size) break;
+    const size_t length = size_t(bytes[pos]) << 8 | bytes[pos + 1];
+    if (length < 2) return "corrupt JPEG (segment length below 2)";
+    const size_t end = std::min(size, pos + length);
+    if (marker == 0xC4) {
+      // As stb reads them: tables up to the segment's length, bytes past the file as zeros.
+      size_t table = pos + 2;
+      while (table < end) {
+        size_t codes = 0;
+        for (size_t i = 1; i <= 16; ++i) codes += table + i < size ? bytes[table + i] : 0;
+        if (codes > 256) return fmt::format("corrupt JPEG (Huffman table of {} codes, at most 256)", codes);
+        table += 17 + codes;
+      }
+    }
+    pos = end;
+    if (marker == 0xDA) {  // SOS: entropy-coded data up to the next marker that is not a restart
+      while (pos + 1 < size &&
+             !(bytes[pos] == 0xFF && bytes[pos + 1] != 0x00 && !(bytes[pos + 1] >= 0xD0 && bytes[pos + 1] <= 0xD7)))
+        ++pos;
+    }
+  }
+  return {};
+}
+
 // Checks the header's dimensions against the limits; stb reads only the header here.
 bool checkHeader(const unsigned char* bytes, size_t size, ImageFormat format, const ImageLimits& limits,
                  uint32_t& width, uint32_t& height, std::string& error) {
   if (size > size_t(INT_MAX)) {
     error = fmt::format("{} bytes is more than the decoder takes", size);
     return false;
+  }
+  if (format == ImageFormat::Jpeg) {
+    error = jpegSegmentError(bytes, size);
+    if (!error.empty()) return false;
   }
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &channels)) {
