@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -409,6 +410,31 @@ TEST_F(SceneHostile, JpegHeaderClaimingHugeDimensionsIsNotDecoded) {
   const Scene scene = load("jpeg.gltf", texturedQuad(dataUri(huge, "image/jpeg")));
   EXPECT_TRUE(scene.textures.empty());
   EXPECT_TRUE(anyWarningHas(scene, "exceed the limit")) << joinedWarnings(scene);
+}
+
+TEST_F(SceneHostile, JpegHuffmanTableWithMoreThan256CodesIsRefusedBeforeStbBuildsIt) {
+  // stb_image 2.27 writes the code lengths of a DHT table into a 257-entry array without
+  // checking the 16 counts' sum (up to 4080). Found by fuzz/fuzz_scene.cpp.
+  std::vector<unsigned char> jpeg = {0xFF, 0xD8, 0xFF, 0xC4, 0x01, 0x14, 0x00, 255, 2};
+  jpeg.resize(jpeg.size() + 14, 0);   // counts of code lengths 3..16
+  jpeg.resize(jpeg.size() + 257, 1);  // the symbols
+  const std::vector<unsigned char> frame = jpegHeader(8, 8);
+  jpeg.insert(jpeg.end(), frame.begin() + 2, frame.end());
+  DecodedImage8 image;
+  std::string error;
+  EXPECT_FALSE(decodeImageRgba8(jpeg.data(), jpeg.size(), ImageLimits{}, image, error));
+  EXPECT_EQ(error, "corrupt JPEG (Huffman table of 257 codes, at most 256)");
+  // The fuzzer's own reproducers: one table too large, one truncated inside its table.
+  for (const char* file : {"fuzz_jpeg_dht_257_codes.jpg", "fuzz_jpeg_dht_truncated.jpg"}) {
+    const std::string bytes = [&] {
+      std::ifstream in(test::dataDir() / "hostile" / file, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }();
+    ASSERT_FALSE(bytes.empty()) << file;
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+    EXPECT_FALSE(decodeImageRgba8(data, bytes.size(), ImageLimits{}, image, error)) << file;
+    EXPECT_NE(error.find("Huffman table of"), std::string::npos) << file << ": " << error;
+  }
 }
 
 TEST_F(SceneHostile, OnlyPngAndJpegAreDecodedWhateverTheMimeTypeSays) {
