@@ -42,6 +42,4 @@ endfunction()
 
 # What CI runs under the sanitizers: everything that reads files or decodes (scripts/test
 # --sanitize runs the whole CPU suite instead).
-set(RESTIR_SANITIZE_CI_FILTER
-    "Scene*:Core*:CameraPath*"
-    CACHE STRING "gtest filter of the unit tests the Release suite runs under ASan + UBSan")
+set(RESTIR_SANITIZE_CI_FILTER "Scene*:Core*:CameraPath*")  # gtest filter
