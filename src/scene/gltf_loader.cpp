@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -179,8 +180,8 @@ class FileSandbox {
 bool addChecked(uint64_t a, uint64_t b, uint64_t& sum) { return !__builtin_add_overflow(a, b, &sum); }
 bool mulChecked(uint64_t a, uint64_t b, uint64_t& product) { return !__builtin_mul_overflow(a, b, &product); }
 
-// A double that is finite as a float too (1e300 is a finite double but an infinite float).
-bool finiteFloat(double v) { return std::isfinite(v) && std::isfinite(static_cast<float>(v)); }
+// A double that is finite as a float too (1e300 is a finite double, but no float).
+bool finiteFloat(double v) { return std::isfinite(v) && std::abs(v) <= double(std::numeric_limits<float>::max()); }
 
 // %XX decoding of relative URIs ("my%20image.png").
 std::string percentDecode(const std::string& uri) {

@@ -233,6 +233,18 @@ TEST_F(SceneHostile, SparseIndexSubstitutionIsApplied) {
   EXPECT_EQ(primitive.vertices[2].position, glm::vec3(-1, 1, 0));
 }
 
+TEST_F(SceneHostile, ImageBufferViewOutsideItsBufferIsRefusedBeforeTinygltfReadsIt) {
+  // tinygltf passes &buffer.data[byteOffset] to the image callback while it parses, before any
+  // validation: the view is checked against the buffer's declared byteLength first.
+  json gltf = test::quadGltf();
+  gltf["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", uint64_t(1) << 40}, {"byteLength", 16}});
+  gltf["images"] = json::array({{{"bufferView", 2}, {"mimeType", "image/png"}}});
+  const std::string message = loadError("image_view.gltf", gltf);
+  EXPECT_NE(message.find("bufferView 2 (bytes 1099511627776..1099511627792) is out of range of buffer 0 (60 bytes)"),
+            std::string::npos)
+      << message;
+}
+
 // ---- External files -------------------------------------------------------------------------
 
 TEST_F(SceneHostile, BufferUriNamingADirectoryIsRefused) {
