@@ -62,6 +62,27 @@ std::string jpegSegmentError(const unsigned char* bytes, size_t size) {
   return {};
 }
 
+// The chunks of a PNG, checked where stb_image 2.27 trusts them: an empty IDAT chunk before
+// any image data makes it memcpy zero bytes to a null pointer, undefined behaviour (found by
+// fuzz/fuzz_scene.cpp). Returns "" or the reason; anything else is left to stb.
+std::string pngChunkError(const unsigned char* bytes, size_t size) {
+  size_t pos = 8;  // after the signature
+  bool imageData = false;
+  while (pos + 8 <= size) {
+    const size_t length = size_t(bytes[pos]) << 24 | size_t(bytes[pos + 1]) << 16 | size_t(bytes[pos + 2]) << 8 |
+                          bytes[pos + 3];
+    const unsigned char* type = bytes + pos + 4;
+    if (std::memcmp(type, "IEND", 4) == 0) break;
+    if (std::memcmp(type, "IDAT", 4) == 0) {
+      if (length == 0 && !imageData) return "corrupt PNG (empty IDAT chunk before the image data)";
+      imageData = true;
+    }
+    if (length > size - pos - 8) break;  // truncated: stb reports it
+    pos += 12 + length;                  // length, type, data, CRC
+  }
+  return {};
+}
+
 // Checks the header's dimensions against the limits; stb reads only the header here.
 bool checkHeader(const unsigned char* bytes, size_t size, ImageFormat format, const ImageLimits& limits,
                  uint32_t& width, uint32_t& height, std::string& error) {
@@ -69,10 +90,8 @@ bool checkHeader(const unsigned char* bytes, size_t size, ImageFormat format, co
     error = fmt::format("{} bytes is more than the decoder takes", size);
     return false;
   }
-  if (format == ImageFormat::Jpeg) {
-    error = jpegSegmentError(bytes, size);
-    if (!error.empty()) return false;
-  }
+  error = format == ImageFormat::Jpeg ? jpegSegmentError(bytes, size) : pngChunkError(bytes, size);
+  if (!error.empty()) return false;
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(bytes, int(size), &w, &h, &channels)) {
     const char* reason = stbi_failure_reason();

@@ -449,6 +449,29 @@ TEST_F(SceneHostile, JpegHuffmanTableWithMoreThan256CodesIsRefusedBeforeStbBuild
   }
 }
 
+TEST_F(SceneHostile, PngWithAnEmptyFirstIdatChunkIsRefusedBeforeStbCopiesIntoNull) {
+  // stb_image 2.27 memcpys an empty first IDAT into its not yet allocated buffer (null):
+  // undefined behaviour, found by fuzz/fuzz_scene.cpp after 1.42 million runs.
+  const std::string bytes = [] {
+    std::ifstream in(test::dataDir() / "hostile" / "fuzz_png_empty_first_idat.png", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }();
+  ASSERT_FALSE(bytes.empty());
+  DecodedImage8 image;
+  std::string error;
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  EXPECT_FALSE(decodeImageRgba8(data, bytes.size(), ImageLimits{}, image, error));
+  EXPECT_EQ(error, "corrupt PNG (empty IDAT chunk before the image data)");
+  // An empty IDAT after the data is harmless and still decodes.
+  std::vector<unsigned char> raw = {0, 10, 20, 30, 255};  // 1 x 1 RGBA, filter 0
+  std::vector<unsigned char> png = pngWithRaw(1, 1, raw);
+  std::vector<unsigned char> empty;
+  pngChunk(empty, "IDAT", {});
+  png.insert(png.end() - 12, empty.begin(), empty.end());  // before IEND
+  ASSERT_TRUE(decodeImageRgba8(png.data(), png.size(), ImageLimits{}, image, error)) << error;
+  EXPECT_EQ(image.rgba, (std::vector<uint8_t>{10, 20, 30, 255}));
+}
+
 TEST_F(SceneHostile, OnlyPngAndJpegAreDecodedWhateverTheMimeTypeSays) {
   const std::string truncatedHdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8 +X 8\n\x02\x02\x00\x08\x85";
   const std::vector<std::string> others = {
