@@ -15,6 +15,9 @@ option(RESTIR_BUILD_BENCH "Build the benchmarks" ON)
 find_package(Vulkan REQUIRED)
 set(ZLIB_USE_STATIC_LIBS ON)
 find_package(ZLIB REQUIRED)
+# libjpeg-turbo (JPEG textures, core/image_decode.cpp), static like zlib.
+find_library(RESTIR_JPEG_LIBRARY NAMES libjpeg.a jpeg REQUIRED)
+find_path(RESTIR_JPEG_INCLUDE_DIR jpeglib.h REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # Third-party headers (Debian packages) are system includes so their warnings stay theirs.
@@ -52,10 +55,11 @@ add_custom_target(restir_shaders DEPENDS ${RESTIR_SPV_INCLUDES})
 
 # ---- Libraries ----------------------------------------------------------------------------------
 # Implementations of the header-only Debian packages (tinygltf, stb, tinyexr): built without
-# the project's warnings, since the code is not ours.
+# the project's warnings, since the code is not ours. Carries zlib and libjpeg for restir_core.
 add_library(restir_third_party STATIC src/core/third_party_impl.cpp)
 target_include_directories(restir_third_party SYSTEM PUBLIC ${RESTIR_THIRD_PARTY_INCLUDES})
-target_link_libraries(restir_third_party PUBLIC ZLIB::ZLIB)
+target_include_directories(restir_third_party SYSTEM PUBLIC ${RESTIR_JPEG_INCLUDE_DIR})
+target_link_libraries(restir_third_party PUBLIC ZLIB::ZLIB ${RESTIR_JPEG_LIBRARY})
 target_compile_definitions(restir_third_party PUBLIC FMT_HEADER_ONLY)
 
 # restir_core: core/ and scene/, CPU only, no Vulkan (the unit tests link only this).

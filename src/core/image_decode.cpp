@@ -1,13 +1,19 @@
-// PNG/JPEG decoding with signature, size and allocation limits (see image_decode.h), on top of
-// stb_image (built for PNG and JPEG only, in third_party_impl.cpp).
+// PNG/JPEG decoding with signature, size and allocation limits (see image_decode.h): PNG through
+// stb_image (built for PNG only, in third_party_impl.cpp), JPEG through libjpeg-turbo (Debian's
+// libjpeg62-turbo, fuzzed upstream: stb_image 2.27's JPEG decoder overflowed its Huffman tables
+// and shifted by negative amounts on inputs fuzz/fuzz_scene.cpp found).
 #include "core/image_decode.h"
 
 #include <algorithm>
 #include <climits>
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 
 #include <fmt/format.h>
+#include <jpeglib.h>
 #include <stb_image.h>
 
 #include "core/stb_budget.h"
@@ -18,49 +24,6 @@ namespace {
 const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
 
 const char* formatName(ImageFormat format) { return format == ImageFormat::Png ? "PNG" : "JPEG"; }
-
-// The marker segments of a JPEG, checked where stb_image 2.27 (Debian's) trusts them: a DHT
-// (Huffman table) segment whose 16 code-length counts add up to more than 256 makes
-// stbi__build_huffman write past its 257-entry size table (found by fuzz/fuzz_scene.cpp).
-// Entropy-coded data after each SOS is skipped to the next marker (progressive files define
-// tables between scans). Returns "" or the reason. Truncation is left to stb, which reads zeros
-// past the end.
-std::string jpegSegmentError(const unsigned char* bytes, size_t size) {
-  size_t pos = 2;  // after SOI
-  while (pos + 1 < size) {
-    if (bytes[pos] != 0xFF) {  // stb skips bytes between segments up to the next 0xFF; so do we
-      ++pos;
-      continue;
-    }
-    while (pos + 1 < size && bytes[pos + 1] == 0xFF) ++pos;  // fill bytes
-    if (pos + 1 >= size) break;
-    const uint8_t marker = bytes[pos + 1];
-    pos += 2;
-    if (marker == 0xD9) break;                                          // EOI
-    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;  // no length
-    if (pos + 2 > size) break;
-    const size_t length = size_t(bytes[pos]) << 8 | bytes[pos + 1];
-    if (length < 2) return "corrupt JPEG (segment length below 2)";
-    const size_t end = std::min(size, pos + length);
-    if (marker == 0xC4) {
-      // As stb reads them: tables up to the segment's length, bytes past the file as zeros.
-      size_t table = pos + 2;
-      while (table < end) {
-        size_t codes = 0;
-        for (size_t i = 1; i <= 16; ++i) codes += table + i < size ? bytes[table + i] : 0;
-        if (codes > 256) return fmt::format("corrupt JPEG (Huffman table of {} codes, at most 256)", codes);
-        table += 17 + codes;
-      }
-    }
-    pos = end;
-    if (marker == 0xDA) {  // SOS: entropy-coded data up to the next marker that is not a restart
-      while (pos + 1 < size &&
-             !(bytes[pos] == 0xFF && bytes[pos + 1] != 0x00 && !(bytes[pos + 1] >= 0xD0 && bytes[pos + 1] <= 0xD7)))
-        ++pos;
-    }
-  }
-  return {};
-}
 
 // The chunks of a PNG, checked where stb_image 2.27 trusts them: an empty IDAT chunk before
 // any image data makes it memcpy zero bytes to a null pointer, undefined behaviour (found by
@@ -83,28 +46,13 @@ std::string pngChunkError(const unsigned char* bytes, size_t size) {
   return {};
 }
 
-// Checks the header's dimensions against the limits; stb reads only the header here.
-bool checkHeader(const unsigned char* bytes, size_t size, ImageFormat format, const ImageLimits& limits,
-                 uint32_t& width, uint32_t& height, std::string& error) {
-  if (size > size_t(INT_MAX)) {
-    error = fmt::format("{} bytes is more than the decoder takes", size);
-    return false;
-  }
-  error = format == ImageFormat::Jpeg ? jpegSegmentError(bytes, size) : pngChunkError(bytes, size);
-  if (!error.empty()) return false;
-  int w = 0, h = 0, channels = 0;
-  if (!stbi_info_from_memory(bytes, int(size), &w, &h, &channels)) {
-    const char* reason = stbi_failure_reason();
-    error = fmt::format("corrupt {} ({})", formatName(format), reason ? reason : "unreadable header");
-    return false;
-  }
+// Checks a header's dimensions against the limits.
+bool checkDimensions(int w, int h, size_t size, ImageFormat format, const ImageLimits& limits, std::string& error) {
   if (w <= 0 || h <= 0) {
     error = fmt::format("{} of {} x {} pixels", formatName(format), w, h);
     return false;
   }
-  width = uint32_t(w);
-  height = uint32_t(h);
-  const uint64_t pixels = uint64_t(width) * height;
+  const uint64_t width = uint64_t(w), height = uint64_t(h), pixels = width * height;
   if (width > limits.maxDimension || height > limits.maxDimension) {
     error = fmt::format("{} x {} pixels exceed the {} limit per side", width, height, limits.maxDimension);
     return false;
@@ -114,10 +62,133 @@ bool checkHeader(const unsigned char* bytes, size_t size, ImageFormat format, co
     return false;
   }
   if (pixels / limits.maxPixelsPerByte > size) {
-    error = fmt::format("{} x {} pixels cannot come from {} bytes of {} (truncated, or a decompression bomb)",
-                        width, height, size, formatName(format));
+    error = fmt::format("{} x {} pixels cannot come from {} bytes of {} (truncated, or a decompression bomb)", width,
+                        height, size, formatName(format));
     return false;
   }
+  return true;
+}
+
+// A PNG's chunks, then its header's dimensions; stb reads only the header here.
+bool checkPngHeader(const unsigned char* bytes, size_t size, const ImageLimits& limits, uint32_t& width,
+                    uint32_t& height, std::string& error) {
+  if (size > size_t(INT_MAX)) {
+    error = fmt::format("{} bytes is more than the decoder takes", size);
+    return false;
+  }
+  error = pngChunkError(bytes, size);
+  if (!error.empty()) return false;
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info_from_memory(bytes, int(size), &w, &h, &channels)) {
+    const char* reason = stbi_failure_reason();
+    error = fmt::format("corrupt PNG ({})", reason ? reason : "unreadable header");
+    return false;
+  }
+  if (!checkDimensions(w, h, size, ImageFormat::Png, limits, error)) return false;
+  width = uint32_t(w);
+  height = uint32_t(h);
+  return true;
+}
+
+// ---- JPEG through libjpeg-turbo ----------------------------------------------------------------
+
+// More scans than any encoder writes (a progressive JPEG has about ten); each costs a pass over
+// the coefficients, so thousands of tiny scans are a CPU bomb.
+constexpr int kMaxJpegScans = 256;
+
+// libjpeg reports errors through error_exit, which must not return: it longjmps back to
+// runJpeg with the message. `manager` first, since libjpeg hands back a jpeg_error_mgr*.
+struct JpegErrors {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+};
+
+void jpegErrorExit(j_common_ptr info) {
+  auto* errors = reinterpret_cast<JpegErrors*>(info->err);
+  info->err->format_message(info, errors->message);
+  std::longjmp(errors->jump, 1);
+}
+
+// Warnings (corrupt entropy data, filled in with grey) are not errors: the image still decodes.
+void jpegIgnoreMessage(j_common_ptr, int) {}
+
+void jpegProgress(j_common_ptr info) {
+  if (!info->is_decompressor) return;
+  if (reinterpret_cast<j_decompress_ptr>(info)->input_scan_number > kMaxJpegScans) {
+    auto* errors = reinterpret_cast<JpegErrors*>(info->err);
+    std::snprintf(errors->message, sizeof(errors->message), "more than %d scans", kMaxJpegScans);
+    std::longjmp(errors->jump, 1);
+  }
+}
+
+// What runJpeg works on and produces; it lives in the caller's frame, so that nothing runJpeg
+// changes between setjmp and longjmp is one of its own locals.
+struct JpegJob {
+  const unsigned char* bytes;
+  size_t size;
+  const ImageLimits* limits;
+  uint32_t width = 0, height = 0;
+  unsigned char* pixels = nullptr;  // malloc'ed RGBA8, the caller frees it
+  std::string* error;
+};
+
+// C-style on purpose: no object with a destructor lives between its setjmp and a longjmp.
+bool runJpeg(JpegJob* job) {
+  jpeg_decompress_struct info;
+  JpegErrors errors;
+  jpeg_progress_mgr progress;
+  info.err = jpeg_std_error(&errors.manager);
+  errors.manager.error_exit = jpegErrorExit;
+  errors.manager.emit_message = jpegIgnoreMessage;
+  errors.message[0] = 0;
+  if (setjmp(errors.jump)) {
+    jpeg_destroy_decompress(&info);
+    *job->error = fmt::format("corrupt JPEG ({})", errors.message);
+    return false;
+  }
+  jpeg_create_decompress(&info);
+  progress.progress_monitor = jpegProgress;
+  info.progress = &progress;
+  jpeg_mem_src(&info, job->bytes, static_cast<unsigned long>(job->size));
+  jpeg_read_header(&info, TRUE);
+  if (!checkDimensions(int(info.image_width), int(info.image_height), job->size, ImageFormat::Jpeg, *job->limits,
+                       *job->error)) {
+    jpeg_destroy_decompress(&info);
+    return false;
+  }
+  // libjpeg's large arrays (progressive coefficients) within the same budget as stb's.
+  info.mem->max_memory_to_use = long(std::min<uint64_t>(uint64_t(info.image_width) * info.image_height * 32 + (1u << 20),
+                                                        uint64_t(LONG_MAX)));
+  info.out_color_space = JCS_EXT_RGBA;  // grey and YCbCr alike; CMYK is refused by libjpeg
+  jpeg_start_decompress(&info);
+  job->width = info.output_width;
+  job->height = info.output_height;
+  const size_t rowBytes = size_t(job->width) * 4;
+  job->pixels = static_cast<unsigned char*>(std::malloc(rowBytes * job->height));
+  if (!job->pixels) {
+    jpeg_destroy_decompress(&info);
+    *job->error = "out of memory decoding a JPEG";
+    return false;
+  }
+  while (info.output_scanline < info.output_height) {
+    JSAMPROW row = job->pixels + size_t(info.output_scanline) * rowBytes;
+    jpeg_read_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+  return true;
+}
+
+bool decodeJpeg(const unsigned char* bytes, size_t size, const ImageLimits& limits, DecodedImage8& image,
+                std::string& error) {
+  JpegJob job{bytes, size, &limits, 0, 0, nullptr, &error};
+  const bool ok = runJpeg(&job);
+  const std::unique_ptr<unsigned char, decltype(&std::free)> owned(job.pixels, &std::free);
+  if (!ok) return false;
+  image.width = job.width;
+  image.height = job.height;
+  image.rgba.assign(job.pixels, job.pixels + size_t(job.width) * job.height * 4);
   return true;
 }
 
@@ -151,8 +222,9 @@ bool decodeImageRgba8(const unsigned char* bytes, size_t size, const ImageLimits
     error = "not a PNG or JPEG image";
     return false;
   }
+  if (format == ImageFormat::Jpeg) return decodeJpeg(bytes, size, limits, image, error);
   uint32_t width = 0, height = 0;
-  if (!checkHeader(bytes, size, format, limits, width, height, error)) return false;
+  if (!checkPngHeader(bytes, size, limits, width, height, error)) return false;
   const StbAllocationBudget budget(decodeBudget(width, height, size));
   int w = 0, h = 0, channels = 0;
   stbi_uc* pixels = stbi_load_from_memory(bytes, int(size), &w, &h, &channels, 4);
@@ -162,7 +234,7 @@ bool decodeImageRgba8(const unsigned char* bytes, size_t size, const ImageLimits
   }
   const std::unique_ptr<stbi_uc, decltype(&stbi_image_free)> owned(pixels, &stbi_image_free);
   if (uint32_t(w) != width || uint32_t(h) != height) {
-    error = fmt::format("corrupt {} (size changed while decoding)", formatName(format));
+    error = "corrupt PNG (size changed while decoding)";
     return false;
   }
   image.width = width;
@@ -178,7 +250,7 @@ bool decodePngRgba16(const unsigned char* bytes, size_t size, const ImageLimits&
     return false;
   }
   uint32_t width = 0, height = 0;
-  if (!checkHeader(bytes, size, ImageFormat::Png, limits, width, height, error)) return false;
+  if (!checkPngHeader(bytes, size, limits, width, height, error)) return false;
   const StbAllocationBudget budget(decodeBudget(width, height, size));
   int w = 0, h = 0, channels = 0;
   stbi_us* pixels = stbi_load_16_from_memory(bytes, int(size), &w, &h, &channels, 4);

@@ -1,7 +1,8 @@
 // Decoding of untrusted PNG and JPEG bytes (glTF textures, readPng). The format is taken from
-// the signature, never from a file name or mimeType, and only PNG and JPEG are decoded (what
-// glTF allows); the dimensions are checked against ImageLimits before any pixel is decoded, and
-// the decoder's allocations are capped (StbAllocationBudget), so a bomb fails in milliseconds.
+// the signature, never from a file name or mimeType, and only PNG (stb_image) and JPEG
+// (libjpeg-turbo) are decoded, what glTF allows; the dimensions are checked against ImageLimits
+// before any pixel is decoded, and the decoders' memory is capped (StbAllocationBudget, libjpeg's
+// max_memory_to_use), so a bomb fails in milliseconds.
 #pragma once
 
 #include <cstddef>

@@ -1,9 +1,10 @@
 // The one translation unit that instantiates the header-only Debian packages restir uses:
 // tinygltf (with its stb_image), stb_image_write and tinyexr (with zlib).
 //
-// stb_image is built for the two formats glTF allows, PNG and JPEG: its HDR, PSD, PIC, PNM, GIF,
-// TGA and BMP decoders are not compiled, so no input can reach them (the HDR decoder loops
-// forever on a truncated RLE scanline). Its allocations are counted against StbAllocationBudget.
+// stb_image is built for PNG only (JPEG goes through libjpeg-turbo, core/image_decode.cpp): its
+// JPEG, HDR, PSD, PIC, PNM, GIF, TGA and BMP decoders are not compiled, so no input can reach
+// them (the HDR decoder loops forever on a truncated RLE scanline). Its allocations are counted
+// against StbAllocationBudget.
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -60,7 +61,6 @@ StbAllocationBudget::~StbAllocationBudget() { t_stbBudget = m_previous; }
 #define STBI_REALLOC(pointer, size) ::restir::stbRealloc(pointer, size)
 #define STBI_FREE(pointer) ::restir::stbFree(pointer)
 #define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
 
 #define TINYGLTF_IMPLEMENTATION
 #define STB_IMAGE_IMPLEMENTATION

@@ -402,31 +402,58 @@ TEST_F(SceneHostile, WellFormedPngDecodes) {
   EXPECT_EQ(scene.textures[0].rgba8[9], 50);   // pixel (0, 1) green
 }
 
-// A baseline JPEG header up to its frame header, claiming width x height and one component.
+// A baseline JPEG with only headers: SOI, a frame of width x height and one component, a scan
+// header (libjpeg reports the size once it reaches one), EOI; no tables, no data.
 std::vector<unsigned char> jpegHeader(uint16_t width, uint16_t height) {
   return {0xFF, 0xD8, 0xFF, 0xC0, 0x00, 0x0B, 0x08, uint8_t(height >> 8), uint8_t(height), uint8_t(width >> 8),
-          uint8_t(width), 0x01, 0x01, 0x11, 0x00, 0xFF, 0xD9};
+          uint8_t(width), 0x01, 0x01, 0x11, 0x00, 0xFF, 0xDA, 0x00, 0x08, 0x01, 0x01, 0x00, 0x00, 0x3F, 0x00,
+          0xFF, 0xD9};
 }
 
 TEST_F(SceneHostile, JpegHeaderClaimingHugeDimensionsIsNotDecoded) {
+  // The file was 17 bytes claiming 16384 x 16384 (28 s and 3.2 GB in stb_image).
   const std::vector<unsigned char> huge = jpegHeader(16384, 16384);
-  ASSERT_EQ(huge.size(), 17u);
+  ASSERT_EQ(huge.size(), 27u);
   DecodedImage8 image;
   std::string error;
+  HangGuard guard;
   EXPECT_FALSE(decodeImageRgba8(huge.data(), huge.size(), ImageLimits{}, image, error));
   EXPECT_NE(error.find("16384 x 16384 pixels exceed the limit of 67108864 pixels"), std::string::npos) << error;
-  // Within the pixel limit, but not from 17 bytes.
+  // Within the pixel limit, but not from 27 bytes.
   const std::vector<unsigned char> big = jpegHeader(4096, 4096);
   EXPECT_FALSE(decodeImageRgba8(big.data(), big.size(), ImageLimits{}, image, error));
-  EXPECT_NE(error.find("4096 x 4096 pixels cannot come from 17 bytes of JPEG"), std::string::npos) << error;
+  EXPECT_NE(error.find("4096 x 4096 pixels cannot come from 27 bytes of JPEG"), std::string::npos) << error;
   const Scene scene = load("jpeg.gltf", texturedQuad(dataUri(huge, "image/jpeg")));
   EXPECT_TRUE(scene.textures.empty());
   EXPECT_TRUE(anyWarningHas(scene, "exceed the limit")) << joinedWarnings(scene);
 }
 
-TEST_F(SceneHostile, JpegHuffmanTableWithMoreThan256CodesIsRefusedBeforeStbBuildsIt) {
-  // stb_image 2.27 writes the code lengths of a DHT table into a 257-entry array without
-  // checking the 16 counts' sum (up to 4080). Found by fuzz/fuzz_scene.cpp.
+TEST_F(SceneHostile, JpegDecodes) {
+  // gradient_8x8.jpg (stb_image_write, quality 80): pixel i = (4 i, 255 - 4 i, 32 (i % 8)).
+  const std::string bytes = [] {
+    std::ifstream in(test::dataDir() / "hostile" / "gradient_8x8.jpg", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }();
+  DecodedImage8 image;
+  std::string error;
+  ASSERT_TRUE(decodeImageRgba8(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), ImageLimits{},
+                               image, error))
+      << error;
+  ASSERT_EQ(image.width, 8u);
+  ASSERT_EQ(image.height, 8u);
+  double worst = 0.0;
+  for (int i = 0; i < 64; ++i) {
+    const int expected[3] = {4 * i, 255 - 4 * i, 32 * (i % 8)};
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(image.rgba[size_t(4 * i + c)]) - expected[c]));
+    EXPECT_EQ(image.rgba[size_t(4 * i + 3)], 255);
+  }
+  // Lossy at quality 80 with 2x2 chroma subsampling: within 48 of 255 on this sharp pattern.
+  EXPECT_LT(worst, 48.0);
+}
+
+TEST_F(SceneHostile, JpegHuffmanTableWithMoreThan256CodesIsRefused) {
+  // stb_image 2.27 wrote the code lengths of such a table into a 257-entry array (found by
+  // fuzz/fuzz_scene.cpp); JPEG now goes through libjpeg-turbo, which refuses the table.
   std::vector<unsigned char> jpeg = {0xFF, 0xD8, 0xFF, 0xC4, 0x01, 0x14, 0x00, 255, 2};
   jpeg.resize(jpeg.size() + 14, 0);   // counts of code lengths 3..16
   jpeg.resize(jpeg.size() + 257, 1);  // the symbols
@@ -435,17 +462,19 @@ TEST_F(SceneHostile, JpegHuffmanTableWithMoreThan256CodesIsRefusedBeforeStbBuild
   DecodedImage8 image;
   std::string error;
   EXPECT_FALSE(decodeImageRgba8(jpeg.data(), jpeg.size(), ImageLimits{}, image, error));
-  EXPECT_EQ(error, "corrupt JPEG (Huffman table of 257 codes, at most 256)");
-  // The fuzzer's own reproducers: one table too large, one truncated inside its table.
-  for (const char* file : {"fuzz_jpeg_dht_257_codes.jpg", "fuzz_jpeg_dht_truncated.jpg"}) {
+  EXPECT_EQ(error, "corrupt JPEG (Bogus Huffman table definition)");
+  // The fuzzer's reproducers for stb (one table too large, one truncated inside its table,
+  // one whose entropy data made stb shift by 32): an error or an image, never a sanitizer report.
+  for (const char* file : {"fuzz_jpeg_dht_257_codes.jpg", "fuzz_jpeg_dht_truncated.jpg", "fuzz_jpeg_shift_32.jpg"}) {
     const std::string bytes = [&] {
       std::ifstream in(test::dataDir() / "hostile" / file, std::ios::binary);
       return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }();
     ASSERT_FALSE(bytes.empty()) << file;
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-    EXPECT_FALSE(decodeImageRgba8(data, bytes.size(), ImageLimits{}, image, error)) << file;
-    EXPECT_NE(error.find("Huffman table of"), std::string::npos) << file << ": " << error;
+    if (!decodeImageRgba8(data, bytes.size(), ImageLimits{}, image, error)) {
+      EXPECT_EQ(error.rfind("corrupt JPEG (", 0), 0u) << file << ": " << error;
+    }
   }
 }
 
