@@ -1,4 +1,5 @@
 // restir: command line. `restir render` (the default), `restir bench`, `restir view`, `restir devices`, `restir compare`.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -14,6 +15,9 @@
 
 int main(int argc, char** argv) {
   using namespace restir;
+  // Past a file-size limit (ulimit -f) write() then fails with EFBIG, which the writers report,
+  // instead of SIGXFSZ killing the process with a partial file left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   app::CommandLine cli(RESTIR_HAVE_VIEWER != 0);
   try {
     cli.app.parse(argc, argv);

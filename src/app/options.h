@@ -19,6 +19,7 @@ struct SceneOptions {
   std::string environment;   // "" = none; "L" (grey) or "R,G,B": constant radiance from every direction
   int32_t camera = -1;       // glTF camera index, -1 = the first camera or one framing the scene
   std::string cameraPath;    // a JSON keyframe file, "orbit", or "" (still)
+  bool allowOutsideUris = false;  // the scene's buffer and image URIs may name files outside its folder
 
   template <typename V>
   void visit(V& v) {
@@ -32,6 +33,9 @@ struct SceneOptions {
     v(camera, {"camera", "glTF camera index (-1: the first camera, else one framing the scene)", {}, Apply::Reload},
       settings::Range<int32_t>{-1, 1 << 20});
     v(cameraPath, {"camera-path", "Camera motion: a JSON keyframe file, or 'orbit'; empty = still", {}, Apply::Reload});
+    v(allowOutsideUris, {"allow-outside-uris", "Let the scene's buffer and image URIs name files outside its folder "
+                                               "(by default they must stay inside it)",
+                         {}, Apply::Reload});
   }
   bool operator==(const SceneOptions&) const = default;
 };

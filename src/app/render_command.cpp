@@ -15,6 +15,7 @@
 #include "core/log.h"
 #include "core/metrics.h"
 #include "core/progress.h"
+#include "core/safe_file.h"
 #include "core/stats.h"
 #include "frame/renderer.h"
 #include "vk/context.h"
@@ -136,6 +137,9 @@ int runRender(const RenderCommandOptions& options) {
   if (ext != ".png" && ext != ".exr") {
     throw Error(fmt::format("--out {}: the file must end in .png or .exr", options.out), 2);
   }
+  // Unwritable outputs fail now, not after the frames are rendered.
+  checkWritable(options.out);
+  if (!options.stats.empty()) checkWritable(options.stats);
   Setup setup = loadSetup(options.frame.scene);
   vk::Context ctx(contextOptions(options.run));
   log::info("device: {} ({})", ctx.deviceInfo().name, ctx.deviceInfo().driver);
@@ -174,6 +178,7 @@ int runRender(const RenderCommandOptions& options) {
 int runBench(const BenchCommandOptions& options) {
   log::setVerbosity(options.run.quiet ? log::Verbosity::Quiet : log::Verbosity::Normal);
   const render::RendererSettings& rs = options.frame.renderer;
+  checkWritable(options.json);
   Setup setup = loadSetup(options.frame.scene);
   vk::Context ctx(contextOptions(options.run));
   render::Renderer renderer(ctx, setup.scene, rs);
@@ -223,8 +228,12 @@ int runDevices() {
 }
 
 int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap) {
+  if (!heatmap.empty()) checkWritable(heatmap);
   ImageF a = readExr(test);
   ImageF b = readExr(reference);
+  // NaN or infinite pixels make every metric meaningless (a NaN reference gave PSNR inf).
+  requireFinite(a, test);
+  requireFinite(b, reference);
   if (a.width != b.width || a.height != b.height) {
     throw Error(fmt::format("{}: size {}x{} differs from {} ({}x{})", test, a.width, a.height, reference, b.width,
                             b.height));

@@ -8,7 +8,8 @@
 
 namespace restir::render {
 
-GpuTimer::GpuTimer(const vk::Context& ctx, uint32_t maxScopes) : m_ctx(ctx), m_maxScopes(maxScopes) {
+GpuTimer::GpuTimer(const vk::Context& ctx, uint32_t maxScopes, size_t maxHistoryFrames)
+    : m_ctx(ctx), m_maxScopes(maxScopes), m_maxHistoryFrames(std::max<size_t>(maxHistoryFrames, 1)) {
   VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   info.queryType = VK_QUERY_TYPE_TIMESTAMP;
   info.queryCount = 2 * maxScopes;
@@ -48,12 +49,39 @@ void GpuTimer::collect() {
     auto it = std::find_if(m_history.begin(), m_history.end(),
                            [&](const PassTiming& p) { return p.name == m_scopes[i]; });
     if (it == m_history.end()) {
-      m_history.push_back({m_scopes[i], {}});
+      std::vector<double> storage;
+      if (!m_spare.empty()) {
+        storage = std::move(m_spare.back());
+        m_spare.pop_back();
+      } else {
+        // Allocate and touch the whole ring now (resize writes every element), then empty it:
+        // the capacity stays, so later samples land in memory that is already resident.
+        storage.resize(m_maxHistoryFrames);
+        storage.clear();
+      }
+      m_history.push_back({m_scopes[i], std::move(storage)});
+      m_oldest.push_back(0);
       it = m_history.end() - 1;
     }
-    it->milliseconds.push_back(ms);
+    std::vector<double>& samples = it->milliseconds;
+    if (samples.size() < m_maxHistoryFrames) {
+      samples.push_back(ms);
+    } else {
+      size_t& oldest = m_oldest[size_t(it - m_history.begin())];
+      samples[oldest] = ms;
+      oldest = (oldest + 1) % m_maxHistoryFrames;
+    }
   }
   m_scopes.clear();
+}
+
+void GpuTimer::clearHistory() {
+  for (PassTiming& pass : m_history) {
+    pass.milliseconds.clear();
+    m_spare.push_back(std::move(pass.milliseconds));
+  }
+  m_history.clear();
+  m_oldest.clear();
 }
 
 }  // namespace restir::render

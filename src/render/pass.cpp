@@ -24,9 +24,14 @@ FrameImages::FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height
   m_lighting = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "lighting");
   m_direct = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct");
   m_indirect = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "indirect");
+  // GENERAL and black from the start: a frame that skips a pass (--direct preview, --indirect
+  // off) leaves its image as it is, and the AOVs read it.
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    const VkClearColorValue black{};
+    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     for (const vk::Image* i : {&m_lighting, &m_direct, &m_indirect}) {
       vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+      vkCmdClearColorImage(cmd, i->handle(), VK_IMAGE_LAYOUT_GENERAL, &black, 1, &range);
     }
   });
 }

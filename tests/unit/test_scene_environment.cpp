@@ -17,6 +17,13 @@
 
 #include <unistd.h>
 
+// The renderer's stb_image is built for PNG only (core/third_party_impl.cpp); this test compiles
+// a private copy with the HDR decoder, only to cross-check the RGBE decoder against it on
+// well-formed files.
+#define STB_IMAGE_STATIC
+#define STBI_ONLY_HDR
+#define STBI_NO_STDIO
+#define STB_IMAGE_IMPLEMENTATION
 #include <stb_image.h>
 
 #include "common/environment_test_maps.h"

@@ -52,8 +52,17 @@ DirectLightingPass::DirectLightingPass(const render::PassResources& resources) :
   m_reservoirs = vk::Buffer(ctx, pixels * shared::kReservoirSlices * sizeof(shared::PackedReservoir),
                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                             vk::MemoryUsage::DeviceLocal, "reservoirs");
-  const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  const VkImageUsageFlags usage =
+      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
   m_debug = vk::Image(ctx, resources.width(), resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct debug");
+  // GENERAL and black from the start: with --direct preview this pass never records, and the
+  // shadowed / reservoir AOVs read the image as it is.
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    const VkClearColorValue black{};
+    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vk::transitionImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+    vkCmdClearColorImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_GENERAL, &black, 1, &range);
+  });
 
   const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
   m_set = vk::DescriptorSet(ctx,
@@ -135,10 +144,6 @@ void DirectLightingPass::record(render::FrameContext& frame) {
   const VkCommandBuffer cmd = frame.cmd;
   const DirectLightingSettings& settings = frame.settings.direct;
   render::GpuTimer& timer = frame.timer;
-  if (!m_imagesInitialised) {
-    vk::transitionImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
-    m_imagesInitialised = true;
-  }
   const uint32_t w = m_resources.width(), h = m_resources.height();
   const uint32_t groupsX = (w + shared::kComputeGroupSize - 1) / shared::kComputeGroupSize;
   const uint32_t groupsY = (h + shared::kComputeGroupSize - 1) / shared::kComputeGroupSize;

@@ -51,7 +51,6 @@ class DirectLightingPass : public render::Pass {
   bool m_historyValid = false;
   uint32_t m_historySlice = shared::kSliceTemporal0;
   uint32_t m_parity = 0;
-  bool m_imagesInitialised = false;
 };
 
 }  // namespace restir::passes
