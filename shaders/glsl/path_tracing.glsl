@@ -9,6 +9,7 @@
 #include "shared/alias_table.h"
 #include "shared/bsdf_sampling.h"
 #include "shared/lights.h"
+#include "shared/reservoir.h"
 #include "shared/rng.h"
 #include "shared/shadow_ray.h"
 #include "glsl/scene_access.glsl"
@@ -94,7 +95,7 @@ vec3 clampContribution(vec3 c) {
 }
 
 // Next-event estimation at v: RIS over pc.candidates lights from the source distribution p
-// (target pHat = unshadowed luminance contribution, ../../RESTIR_MATH.md "RIS from one source"),
+// (target pHat = unshadowed luminance contribution, shared/reservoir.h risStreamCandidate),
 // one shadow ray, and the MIS weight against BRDF sampling:
 //   estimate = w_nee(Y) f(Y) V(Y) W,  W = wSum / pHat(Y).
 // W is an unbiased estimate of 1 / p_RIS(Y), so E[w_nee(Y) f(Y) V(Y) W] = integral of
@@ -106,29 +107,22 @@ vec3 clampContribution(vec3 c) {
 // counted twice or lost. Delta lights cannot be hit by BRDF rays: w_nee = 1.
 vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
   if (pc.lightCount == 0u) return vec3(0.0);
-  uint chosen = kNoEmitter;
-  vec2 chosenUv = vec2(0.0);
-  float chosenTarget = 0.0;
-  float wSum = 0.0;
+  Reservoir r = reservoirEmpty();
   float invM = 1.0 / float(pc.candidates);
   for (uint i = 0u; i < pc.candidates; ++i) {
     uint light = sampleSourceLight(rng);
     vec2 uv = vec2(rngNext(rng), rngNext(rng));
     float u = rngNext(rng);
     LightEval e = evaluateLightSample(v, light, uv);
-    float p = lightPointPdf(uLights.lights[light], sourceLightPdf(light));
-    float w = p > 0.0 ? e.targetPdf * invM / p : 0.0;  // w_i = (1/M) pHat(x_i) / p(x_i), area measure
-    wSum += w;
-    if (w > 0.0 && u * wSum < w) {
-      chosen = light;
-      chosenUv = uv;
-      chosenTarget = e.targetPdf;
-    }
+    // w_i = (1/M) pHat(x_i) / p(x_i), p in the light's own measure (shared/reservoir.h).
+    risStreamCandidate(r, light, uv, e.targetPdf, lightPointPdf(uLights.lights[light], sourceLightPdf(light)), invM, u);
   }
-  if (chosen == kNoEmitter || !(chosenTarget > 0.0)) return vec3(0.0);
-  LightEval e = evaluateLightSample(v, chosen, chosenUv);
+  reservoirFinalize(r, 1.0);
+  if (!reservoirValid(r)) return vec3(0.0);
+  uint chosen = r.lightIndex;
+  LightEval e = evaluateLightSample(v, chosen, r.uv);
   if (!traceShadow(v, e.wi, e.dist)) return vec3(0.0);
-  float W = wSum / chosenTarget;
+  float W = r.W;
   float misWeight = 1.0;
   LightRecord l = uLights.lights[chosen];
   if (!lightIsDelta(l)) {

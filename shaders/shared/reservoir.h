@@ -1,5 +1,5 @@
-// Weighted reservoir sampling for ReSTIR (Bitterli et al. 2020; notation and checklist in
-// ../RESTIR_MATH.md). A reservoir holds one light sample Y (light index + the two random
+// Weighted reservoir sampling for ReSTIR (Bitterli et al. 2020; the estimator as implemented is
+// described in docs/restir.md). A reservoir holds one light sample Y (light index + the two random
 // numbers that place the point on it), the running resampling-weight sum wSum, the
 // confidence M, and, after finalisation, the unbiased contribution weight W (an estimate of
 // 1 / p(Y)). wSum and W are separate fields: one is never reused as the other.
@@ -44,8 +44,11 @@ RT_FN bool reservoirValid(Reservoir r) { return r.lightIndex != kInvalidLight &&
 // Streams one candidate (Bitterli 2020, Algorithm 2, "update"): with probability
 // w / wSum the candidate replaces the held sample. `u` uniform in [0,1). M is the caller's to
 // count (1 per initial candidate, M_i per merged reservoir). Returns true if selected.
+// A weight that is not positive and finite (0, negative, NaN, Inf) is skipped before it reaches
+// wSum: one bad candidate must not poison the sum (a NaN wSum selects nothing afterwards, an
+// infinite one gives W = Inf).
 RT_FN bool reservoirStream(RT_INOUT(Reservoir) r, uint lightIndex, vec2 uv, float targetPdf, float w, float u) {
-  if (!(w > 0.0f)) return false;
+  if (!(w > 0.0f) || !isFiniteFloat(w)) return false;
   r.wSum += w;
   if (u * r.wSum < w) {
     r.lightIndex = lightIndex;
@@ -56,10 +59,22 @@ RT_FN bool reservoirStream(RT_INOUT(Reservoir) r, uint lightIndex, vec2 uv, floa
   return false;
 }
 
+// One candidate of RIS from a single source (Talbot et al. 2005; Bitterli 2020, Algorithm 3):
+// x with target pHat(x) = targetPdf and source density p(x) = sourcePdf, one of M candidates
+// (invM = 1 / M), streamed with w = pHat(x) / (M p(x)). A candidate with p = 0 (the source
+// cannot produce it), or whose weight is not positive and finite, is skipped. After the M
+// candidates: r.M = M and reservoirFinalize(r, 1). Used by initial sampling
+// (src/passes/restir/initial.rgen) and next-event estimation (shaders/glsl/path_tracing.glsl).
+RT_FN bool risStreamCandidate(RT_INOUT(Reservoir) r, uint lightIndex, vec2 uv, float targetPdf, float sourcePdf,
+                              float invM, float u) {
+  float w = sourcePdf > 0.0f ? targetPdf * invM / sourcePdf : 0.0f;
+  return reservoirStream(r, lightIndex, uv, targetPdf, w, u);
+}
+
 // W = wSum / (normalizer x pHat(Y)), 0 for an empty reservoir or pHat = 0.
-// normalizer = 1 for RIS (the 1/M lives inside each w_i: w_i = pHat / (M p)); for reuse it is
-// the sum of confidences (biased 1/M weights) or Z (unbiased 1/Z weights, Bitterli 2020
-// Algorithm 6), since merged reservoirs stream w_i = c_i pHat_q(y_i) W_i.
+// normalizer = 1 for RIS (the 1/M lives inside each w_i: w_i = pHat / (M p)) and for reuse with
+// MIS weights that sum to one (resampling.h: w_i = m_i pHat_q(y_i) W_i); the sum of confidences
+// for 1/M weights (merged reservoirs streamed with w_i = c_i pHat_q(y_i) W_i).
 RT_FN void reservoirFinalize(RT_INOUT(Reservoir) r, float normalizer) {
   float denom = r.targetPdf * normalizer;
   r.W = (r.lightIndex != kInvalidLight && denom > 0.0f) ? r.wSum / denom : 0.0f;

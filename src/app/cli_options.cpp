@@ -68,9 +68,9 @@ void addLightingOptions(CLI::App* cmd, RenderOptions& o) {
       ->transform(CLI::CheckedTransformer(toMap(kLightSources), CLI::ignore_case))
       ->default_str(enumName(kLightSources, d.source));
   cmd->add_option("--bias", d.bias,
-                  "Reservoir combination: biased (1/M weights) or unbiased (balance heuristic in temporal, 1/Z in "
-                  "spatial reuse; with a shadow ray per "
-                  "input when --visibility-reuse is on): " + choices(kBiasModes))
+                  "Reservoir combination (balance heuristic in temporal, pairwise MIS in spatial reuse): biased "
+                  "(weights from unshadowed targets) or unbiased (with visibility, shadow rays per input, when "
+                  "--visibility-reuse is on): " + choices(kBiasModes))
       ->transform(CLI::CheckedTransformer(toMap(kBiasModes), CLI::ignore_case))
       ->default_str(enumName(kBiasModes, d.bias));
   cmd->add_option("--candidates", d.candidates, "Initial RIS candidates per pixel (M)")
@@ -92,6 +92,26 @@ void addLightingOptions(CLI::App* cmd, RenderOptions& o) {
   cmd->add_option("--spatial-iterations", d.spatialIterations, "Spatial reuse: iterations")
       ->capture_default_str()->check(CLI::Range(1u, 8u));
   cmd->add_flag("--spatial-feedback", d.spatialFeedback, "Feed the spatial output into next frame's temporal history");
+  cmd->add_option("--spatial-pattern", d.neighborPattern,
+                  "spiral|random: spatial neighbours on a per-pixel rotated golden-angle spiral, or independent points")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, passes::NeighborPattern>{
+          {"spiral", passes::NeighborPattern::Spiral}, {"random", passes::NeighborPattern::Random}}))
+      ->default_str(d.neighborPattern == passes::NeighborPattern::Spiral ? "spiral" : "random");
+  cmd->add_option("--disocclusion-neighbors", d.disocclusionNeighbors,
+                  "Spatial neighbours where temporal reuse found no history (0 = --spatial-neighbors)")
+      ->capture_default_str()->check(CLI::Range(0u, shared::kMaxSpatialNeighbors));
+  cmd->add_option("--material-threshold", d.materialThreshold,
+                  "Reuse: maximum roughness, metalness or base-colour channel difference (>= 1: off)")
+      ->capture_default_str()->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--boiling-filter", d.boilingFilterStrength,
+                  "Boiling filter strength on the temporal output, 0 (off) to 1; 0.2 drops reservoirs above 41x "
+                  "their 16x16 group's mean")
+      ->capture_default_str()->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--temporal-mis", d.temporalMis,
+                  "balance|confidence: temporal weights in biased mode (balance heuristic of unshadowed targets, or 1/M)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, passes::TemporalMis>{
+          {"balance", passes::TemporalMis::Balance}, {"confidence", passes::TemporalMis::Confidence}}))
+      ->default_str(d.temporalMis == passes::TemporalMis::Balance ? "balance" : "confidence");
   cmd->add_option("--light-tiles", d.lightTiles,
                   "auto|on|off: presample candidates into light tiles each frame (coherent light reads; restir_io.h); "
                   "auto: only when the lights outnumber the tile entries")

@@ -16,4 +16,17 @@ inline double chiSquaredCritical1e4(int k) {
   return k * t * t * t;
 }
 
+// Running mean and sample variance (Welford), for Monte Carlo means within k standard errors.
+struct MeanVar {
+  double n = 0, mean = 0, m2 = 0;
+  void add(double x) {
+    n += 1;
+    const double d = x - mean;
+    mean += d / n;
+    m2 += d * (x - mean);
+  }
+  double variance() const { return n > 1 ? m2 / (n - 1) : 0.0; }
+  double standardError() const { return std::sqrt(variance() / n); }
+};
+
 }  // namespace restir::test

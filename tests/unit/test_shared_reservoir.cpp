@@ -20,22 +20,10 @@ namespace restir::shared {
 namespace {
 
 using restir::test::chiSquaredCritical1e4;
+using restir::test::MeanVar;
 
 // Uniform float in [0,1) on the 24-bit grid (std::uniform_real_distribution<float> may return 1).
 float uniform01(std::mt19937& gen) { return float(gen() >> 8) * (1.0f / 16777216.0f); }
-
-// Running mean and sample variance (Welford).
-struct MeanVar {
-  double n = 0, mean = 0, m2 = 0;
-  void add(double x) {
-    n += 1;
-    const double d = x - mean;
-    mean += d / n;
-    m2 += d * (x - mean);
-  }
-  double variance() const { return n > 1 ? m2 / (n - 1) : 0.0; }
-  double standardError() const { return std::sqrt(variance() / n); }
-};
 
 TEST(SharedReservoir, SelectionFrequencyIsWeightOverSumWithinFiveSigma) {
   // Seven weights over three orders of magnitude, one zero.
@@ -64,11 +52,12 @@ TEST(SharedReservoir, SelectionFrequencyIsWeightOverSumWithinFiveSigma) {
   }
 }
 
-TEST(SharedReservoir, StreamIgnoresZeroNegativeAndNanWeights) {
+TEST(SharedReservoir, StreamIgnoresZeroNegativeNanAndInfiniteWeights) {
   Reservoir r = reservoirEmpty();
   EXPECT_FALSE(reservoirStream(r, 1, vec2(0.5f), 1.0f, 0.0f, 0.0f));
   EXPECT_FALSE(reservoirStream(r, 2, vec2(0.5f), 1.0f, -1.0f, 0.0f));
   EXPECT_FALSE(reservoirStream(r, 3, vec2(0.5f), 1.0f, std::numeric_limits<float>::quiet_NaN(), 0.0f));
+  EXPECT_FALSE(reservoirStream(r, 5, vec2(0.5f), 1.0f, std::numeric_limits<float>::infinity(), 0.0f));
   EXPECT_EQ(r.lightIndex, kInvalidLight);
   EXPECT_EQ(r.wSum, 0.0f);
   // The first positive candidate is always taken (u * w < w for u in [0,1)).
@@ -79,7 +68,37 @@ TEST(SharedReservoir, StreamIgnoresZeroNegativeAndNanWeights) {
   EXPECT_EQ(r.wSum, 3.0f);
 }
 
-// --- A 1D toy problem on [0,1] (../RESTIR_MATH.md, "Tests that catch the errors") -----------
+// The RIS candidate stream skips a candidate whose source density is 0 or whose weight is not
+// positive and finite, before it reaches wSum: the candidates after a NaN or infinite one are
+// still selected with probability w / wSum (adding the NaN to wSum first, as path tracing's
+// copy of the loop once did, would leave every later comparison u wSum < w false).
+TEST(SharedReservoir, RisCandidateStreamSkipsBadCandidatesBeforeTheSum) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  // (target, source pdf): bad ones first, then three good ones with weights 1, 2, 5 (x 1/M).
+  const std::array<std::array<float, 2>, 8> candidates = {{{nan, 1.0f}, {inf, 1.0f}, {1.0f, 0.0f}, {-2.0f, 1.0f},
+                                                            {1.0f, nan}, {1.0f, 1.0f}, {4.0f, 2.0f}, {5.0f, 1.0f}}};
+  const float invM = 1.0f / float(candidates.size());
+  const int trials = 100000;
+  std::array<int, 8> count{};
+  std::mt19937 gen(31);
+  for (int t = 0; t < trials; ++t) {
+    Reservoir r = reservoirEmpty();
+    for (uint k = 0; k < candidates.size(); ++k) {
+      risStreamCandidate(r, k, vec2(0.5f), candidates[k][0], candidates[k][1], invM, uniform01(gen));
+    }
+    ASSERT_FLOAT_EQ(r.wSum, 8.0f * invM);
+    ASSERT_LT(r.lightIndex, candidates.size());
+    ++count[r.lightIndex];
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(count[k], 0) << "bad candidate " << k << " selected";
+  const double p[3] = {1.0 / 8.0, 2.0 / 8.0, 5.0 / 8.0};
+  for (int g = 0; g < 3; ++g) {
+    const double sigma = std::sqrt(p[g] * (1 - p[g]) / trials);
+    EXPECT_NEAR(double(count[5 + g]) / trials, p[g], 5 * sigma) << "good candidate " << g;
+  }
+}
+
+// --- A 1D toy problem on [0,1]: E[f(Y) W] must equal the integral of f ----------------------
 // The sample Y is stored in uv.x; lightIndex 0 marks "has a sample".
 
 struct Toy {
@@ -101,15 +120,13 @@ Toy linearSourceToy() {
   return {targetQuadratic, integrandCubicLaw, [](float u) { return std::sqrt(u); }, [](float x) { return 2.0f * x; }};
 }
 
-// RIS with M candidates from the toy's source: w_i = pHat / (M p), W = wSum / pHat(Y).
+// RIS with M candidates from the toy's source (risStreamCandidate, as initial.rgen and
+// path_tracing.glsl run it): w_i = pHat / (M p), W = wSum / pHat(Y).
 Reservoir risToy(const Toy& toy, int M, std::mt19937& gen) {
   Reservoir r = reservoirEmpty();
   for (int i = 0; i < M; ++i) {
     const float x = toy.sourceX(uniform01(gen));
-    const float p = toy.sourcePdf(x);
-    if (!(p > 0.0f)) continue;
-    const float ph = toy.pHat(x);
-    reservoirStream(r, 0u, vec2(x, 0.0f), ph, ph / (float(M) * p), uniform01(gen));
+    risStreamCandidate(r, 0u, vec2(x, 0.0f), toy.pHat(x), toy.sourcePdf(x), 1.0f / float(M), uniform01(gen));
   }
   r.M = float(M);
   reservoirFinalize(r, 1.0f);

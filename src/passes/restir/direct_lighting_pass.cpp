@@ -1,6 +1,7 @@
 // Direct lighting: light buffer upload, pipelines, and the per-frame stage sequence.
 #include "passes/restir/direct_lighting_pass.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -33,6 +34,9 @@ const uint32_t kSpatial[] =
     ;
 const uint32_t kPresample[] =
 #include "presample_comp.inc"
+    ;
+const uint32_t kBoilingFilter[] =
+#include "boiling_filter_comp.inc"
     ;
 const uint32_t kShadowMiss[] =
 #include "shadow_rmiss.inc"
@@ -110,6 +114,9 @@ DirectLightingPass::DirectLightingPass(const vk::Context& ctx, const render::Gpu
   m_presample = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kPresample), layouts,
                                                       uint32_t(sizeof(shared::DirectLightingConstants)),
                                                       "restir presample");
+  m_boilingFilter = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kBoilingFilter), layouts,
+                                                          uint32_t(sizeof(shared::DirectLightingConstants)),
+                                                          "restir boiling filter");
 }
 
 DirectLightingPass::~DirectLightingPass() = default;
@@ -149,6 +156,12 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
   c.normalThresholdCos = std::cos(s.normalThresholdDegrees * 3.14159265358979f / 180.0f);
   c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kMaxSpatialNeighbors);
   c.spatialRadius = s.spatialRadius;
+  c.neighborPattern = s.neighborPattern == NeighborPattern::Spiral ? shared::kNeighborPatternSpiral
+                                                                  : shared::kNeighborPatternRandom;
+  c.disocclusionNeighbors = s.temporal() ? std::min(s.disocclusionNeighbors, shared::kMaxSpatialNeighbors) : 0u;
+  c.materialThreshold = s.materialThreshold;
+  c.boilingFilterStrength = std::clamp(s.boilingFilterStrength, 0.0f, 1.0f);
+  c.temporalMis = s.temporalMis == TemporalMis::Balance ? shared::kTemporalMisBalance : shared::kTemporalMisConfidence;
   c.lobes = s.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll;
   c.bsdfMis = s.bsdfMis ? 1u : 0u;
   c.misLightBoost = misLightBoost(c, s);
@@ -217,6 +230,13 @@ void DirectLightingPass::record(VkCommandBuffer cmd, render::GpuTimer& timer, ui
       m_temporal->dispatch(cmd, sets, &c, sizeof(c), groupsX, groupsY);
     }
     barrier(cmd);
+    if (c.boilingFilterStrength > 0.0f) {
+      c.inputSlice = c.outputSlice;
+      const uint32_t boilX = (w + shared::kBoilingFilterGroupSize - 1) / shared::kBoilingFilterGroupSize;
+      const uint32_t boilY = (h + shared::kBoilingFilterGroupSize - 1) / shared::kBoilingFilterGroupSize;
+      m_boilingFilter->dispatch(cmd, sets, &c, sizeof(c), boilX, boilY);
+      barrier(cmd);
+    }
     timer.end(cmd);
     slice = c.outputSlice;
     nextHistory = slice;

@@ -23,6 +23,8 @@ enum class ReuseMode { None, Temporal, Spatial, Spatiotemporal };
 enum class LightSource { Uniform, Power };
 enum class BiasMode { Biased, Unbiased };
 enum class LightTiles { Off, On, Auto };
+enum class NeighborPattern { Random, Spiral };  // restir_io.h kNeighborPattern*
+enum class TemporalMis { Confidence, Balance };  // restir_io.h kTemporalMis*
 
 struct DirectLightingSettings {
   DirectMode mode = DirectMode::Restir;
@@ -38,6 +40,23 @@ struct DirectLightingSettings {
   float spatialRadius = 32.0f;              // pixels
   uint32_t spatialIterations = 1;
   bool spatialFeedback = false;             // feed the spatial output into next frame's history
+  // Spatial neighbour offsets: a golden-angle spiral rotated per pixel and frame (stratified over
+  // the disk, shared/resampling.h spiralDiskOffset), or independent uniform points (may clump).
+  NeighborPattern neighborPattern = NeighborPattern::Spiral;
+  // Spatial neighbours (k) of a pixel whose temporal reuse found no history this frame (its M is
+  // no more than `candidates`: disocclusion, screen edge, first frame), at most
+  // kMaxSpatialNeighbors; 0 = spatialNeighbors everywhere. Only with temporal reuse.
+  uint32_t disocclusionNeighbors = 8;
+  // Reuse (temporal and spatial): largest absolute difference of perceptual roughness,
+  // metalness and each linear base-colour channel (all in [0,1]) between the surfaces; >= 1 off.
+  float materialThreshold = 0.25f;
+  // Boiling filter on the temporal output (RTXDI): (0, 1], a reservoir whose pHat W exceeds
+  // (10 / strength - 9) x the mean of its 16 x 16 pixel group is replaced by this frame's
+  // initial reservoir (0.2 = 41 x); 0 = off.
+  float boilingFilterStrength = 0.0f;
+  // Temporal weights in biased mode: the balance heuristic of the unshadowed targets, or 1/M.
+  // (Unbiased mode always uses the balance heuristic, with visibility when it is traced.)
+  TemporalMis temporalMis = TemporalMis::Balance;
   bool lambertOnly = false;                 // diffuse lobe only, in target and shading
   // Set by the renderer when the indirect pass runs: shade weights its light samples by the
   // power heuristic and the indirect pass's first BRDF ray adds the other half (shade.rgen).
@@ -105,7 +124,7 @@ class DirectLightingPass {
   vk::Image m_direct;
   vk::DescriptorSet m_set;
   std::unique_ptr<vk::RayTracingPipeline> m_initial, m_shade, m_temporalVisibility, m_spatialVisibility;
-  std::unique_ptr<vk::ComputePipeline> m_temporal, m_spatial, m_presample;
+  std::unique_ptr<vk::ComputePipeline> m_temporal, m_spatial, m_presample, m_boilingFilter;
   vk::Buffer m_tiles;
   uint32_t m_tileCapacity = 0;  // entries m_tiles holds
   bool m_historyValid = false;

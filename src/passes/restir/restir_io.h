@@ -48,12 +48,23 @@ RT_CONST uint kReservoirSlices = 5u;
 RT_CONST uint kSourceUniform = 0u;
 RT_CONST uint kSourcePower = 1u;
 
-// Bias mode of reservoir combination (../../../docs/restir.md).
-RT_CONST uint kBiasBiased = 0u;    // m_i = c_i / sum c_j   (Bitterli 2020, Algorithm 4/5 with 1/M)
-RT_CONST uint kBiasUnbiased = 1u;  // m_i = c_i / Z, Z over inputs whose target is non-zero at Y (Algorithm 6)
+// Bias mode of reservoir combination (docs/restir.md, "Combination weights"): the MIS weights
+// of shared/resampling.h (pairwise MIS in spatial reuse, the two-input balance heuristic in
+// temporal reuse) from the inputs' targets
+RT_CONST uint kBiasBiased = 0u;    // without visibility (nothing traced in the reuse stages)
+RT_CONST uint kBiasUnbiased = 1u;  // with visibility when visibility reuse is on (shadow rays per input)
+
+// Temporal reuse weights in biased mode (temporalMis).
+RT_CONST uint kTemporalMisConfidence = 0u;  // m_i = c_i / (c_cur + c_prev): 1/M (Bitterli 2020, Algorithm 4)
+RT_CONST uint kTemporalMisBalance = 1u;     // two-input balance heuristic of the unshadowed targets
+
+// Spatial neighbour pattern (neighborPattern).
+RT_CONST uint kNeighborPatternRandom = 0u;  // k independent uniform points in the disk
+RT_CONST uint kNeighborPatternSpiral = 1u;  // golden-angle spiral, rotated per pixel and frame (resampling.h)
 
 RT_CONST uint kComputeGroupSize = 8u;  // 8x8 threads per group in the compute stages
-RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors
+RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors and disocclusionNeighbors
+RT_CONST uint kBoilingFilterGroupSize = 16u;  // 16x16 pixels share one mean weight in the boiling filter
 
 // Push constants of every stage (<= 128 bytes).
 struct DirectLightingConstants {
@@ -80,6 +91,12 @@ struct DirectLightingConstants {
                             // light sample is weighted by the power heuristic against them
   float misLightBoost;      // shade: the light density in that heuristic is the source pdf x this (the
                             // candidates a sample stands for; DirectLightingPass::misLightBoost)
+  float materialThreshold;  // reuse: reject when roughness, metalness or a base-colour channel differs by more (>= 1: off)
+  float boilingFilterStrength;  // boiling filter: (0, 1], multiplier 10 / strength - 9 of the group mean (resampling.h)
+  uint neighborPattern;     // spatial: kNeighborPattern*
+  uint disocclusionNeighbors;  // spatial: k where the canonical reservoir found no temporal history (M <= candidates);
+                               // 0 = spatialNeighbors everywhere
+  uint temporalMis;         // temporal, biased mode: kTemporalMis*
 };
 
 RT_END_NAMESPACE

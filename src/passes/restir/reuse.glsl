@@ -1,65 +1,19 @@
-// Temporal and spatial reservoir reuse (Bitterli et al. 2020, Algorithms 4-6), compiled twice:
-// as compute shaders (biased 1/M weights, or unbiased weights without visibility: nothing is
-// traced) and as raygen shaders with RESTIR_TRACE_REUSE_VISIBILITY (unbiased weights when
-// visibility reuse is on, so each input's target includes visibility: shadow rays per input,
-// Bitterli 2020 section 4.3). Unbiased: the generalised balance heuristic in temporal reuse,
-// 1/Z (Algorithm 6) in spatial reuse.
+// Temporal and spatial reservoir reuse (Bitterli et al. 2020, Algorithm 5) with the MIS weights
+// of shared/resampling.h: the two-input balance heuristic in temporal reuse, pairwise MIS in
+// spatial reuse (docs/restir.md, "Combination weights"). Compiled twice: as compute shaders (the
+// weights use the unshadowed targets; nothing is traced: biased mode, or unbiased mode without
+// visibility reuse, where the reservoirs' targets are unshadowed too) and as raygen shaders with
+// RESTIR_TRACE_REUSE_VISIBILITY (unbiased mode with visibility reuse: the reservoirs' targets
+// include visibility, so the weights trace shadow rays, Bitterli 2020 section 4.3).
 #ifndef RESTIR_REUSE_GLSL
 #define RESTIR_REUSE_GLSL
 
 #include "passes/restir/restir_common.glsl"
+#include "shared/resampling.h"
 
-// Whether the input whose surface is q could have produced the sample of r: pHat_q(Y) > 0,
-// and, when inputs' targets include visibility, Y visible from q.
-bool canProduce(GSurface q, Reservoir r) {
-  LightEval e = evaluateLight(q, r.lightIndex, r.uv);
-  if (!(e.targetPdf > 0.0)) return false;
-#ifdef RESTIR_TRACE_REUSE_VISIBILITY
-  return traceVisibility(q.position, q.geoNormal, e.wi, e.dist);
-#else
-  return true;
-#endif
-}
-
-// With visibility-aware weights every reservoir must stay a sample of its own pixel's target
-// pHat V: the next reuse counts it in Z only where its sample is visible from its surface.
-// A pick that another input saw but that is occluded here would otherwise leave with W > 0,
-// and its weight would enter later merges without its M entering Z, inflating W frame after
-// frame (seen as a runaway image under camera motion). Such a pick contributes nothing here
-// (f = 0), so zeroing W costs no energy: as initial sampling's visibility reuse does.
-void keepOwnSupport(inout Reservoir r, bool producibleHere) {
-#ifdef RESTIR_TRACE_REUSE_VISIBILITY
-  if (!producibleHere) r.W = 0.0;
-#endif
-}
-
-// Streams reservoir `r`, owned by another pixel, into `dst` for surface s:
-// w = c pHat_s(y) W, with c = r.M the input's confidence.
-// Returns true when r's sample was selected.
-bool streamInput(inout Reservoir dst, GSurface s, Reservoir r, inout Rng rng) {
-  LightEval e = evaluateLight(s, r.lightIndex, r.uv);
-  dst.M += r.M;
-  return reservoirStream(dst, r.lightIndex, r.uv, e.targetPdf, r.M * e.targetPdf * r.W, rngNext(rng));
-}
-
-bool streamCanonical(inout Reservoir dst, Reservoir cur, inout Rng rng) {
-  // The pixel's own reservoir: its cached targetPdf is pHat at this surface.
-  dst.M += cur.M;
-  return reservoirStream(dst, cur.lightIndex, cur.uv, cur.targetPdf, cur.M * cur.targetPdf * cur.W, rngNext(rng));
-}
-
-// Whether input i counts in Z for the selected sample: the input the sample came from always
-// does (it produced it, in its own domain), the others when canProduce says so. Asking
-// canProduce about the selected input too would be the same in exact arithmetic, but its
-// visibility is traced against this frame's scene: for the temporal input, a sample that was
-// visible last frame and is occluded now (moving geometry) would drop the M of the very input
-// whose weight was streamed, and W would grow without bound.
-bool countsInZ(bool selectedFromIt, GSurface q, Reservoir result) {
-  return selectedFromIt || canProduce(q, result);
-}
-
-// pHat_q(y), times V_q(y) when reservoirs' targets include visibility (the tracing variant).
-float targetWithVisibility(GSurface q, uint lightIndex, vec2 uv) {
+// pHat_q(y), times V_q(y) in the tracing variant: the target of the reservoirs of the pixel
+// whose surface is q, as the MIS weights need it.
+float misTarget(GSurface q, uint lightIndex, vec2 uv) {
   LightEval e = evaluateLight(q, lightIndex, uv);
   if (!(e.targetPdf > 0.0)) return 0.0;
 #ifdef RESTIR_TRACE_REUSE_VISIBILITY
@@ -68,14 +22,41 @@ float targetWithVisibility(GSurface q, uint lightIndex, vec2 uv) {
   return e.targetPdf;
 }
 
-// Temporal: this pixel's reservoir + last frame's reservoir at the reprojected pixel (motion
-// vectors), accepted when that surface is similar; its M is capped at temporalCap x M.
-// Biased: 1/M weights. Unbiased: the generalised balance heuristic over the two inputs,
-// m_i(y) = c_i pHat_i(y) / (c_cur pHat_q(y) + c_prev pHat_prev(y)) with each pHat evaluated on
-// its own frame's surface ("A Gentle Introduction to ReSTIR", Wyman et al. 2023, eq. 5.9;
-// Lin et al. 2022). Unlike 1/Z, whose weights ignore how well each input's target matches the
-// sample, it keeps W bounded when the history's surface differs from this one (camera motion,
-// jitter); with 1/Z such W fed back through the history and grew without bound.
+// pHat_q(y) without visibility.
+float unshadowedTarget(GSurface q, uint lightIndex, vec2 uv) { return evaluateLight(q, lightIndex, uv).targetPdf; }
+
+// A reservoir's own target at its own sample, pHat_j(y_j) (times V_j(y_j) where targets include
+// visibility): its cached targetPdf while W > 0, since every reservoir with W > 0 is in its own
+// support (an occluded initial pick has W = 0, and reuse outputs keep theirs, keepOwnSupport).
+float ownTarget(Reservoir r) { return r.W > 0.0 ? r.targetPdf : 0.0; }
+
+// With visibility-aware weights every reservoir must stay a sample of its own pixel's target
+// pHat V: a pick that another input saw but that is occluded here would leave with W > 0 and
+// enter later merges as if it were in this pixel's support. Such a pick contributes nothing here
+// (f = 0), so zeroing W costs no energy: as initial sampling's visibility reuse does.
+void keepOwnSupport(inout Reservoir r, GSurface s) {
+#ifdef RESTIR_TRACE_REUSE_VISIBILITY
+  if (r.W > 0.0) {
+    LightEval e = evaluateLight(s, r.lightIndex, r.uv);
+    if (!(e.targetPdf > 0.0) || !traceVisibility(s.position, s.geoNormal, e.wi, e.dist)) r.W = 0.0;
+  }
+#endif
+}
+
+// Whether the reuse heuristics let surface b's reservoir serve surface a: depth and normal
+// (restir_common.glsl) and the material (shared/resampling.h).
+bool reusable(GSurface a, float expectedDepth, GSurface b) {
+  return similarSurface(a, expectedDepth, b) && similarMaterial(a.shading, b.shading, pc.materialThreshold);
+}
+
+// Temporal: this pixel's reservoir (canonical) + last frame's reservoir at the reprojected
+// pixel (motion vectors), accepted when that surface is similar; its M is capped at
+// temporalCap x M. Weights: the two-input balance heuristic (pairwise MIS with one neighbour),
+//   m_cur(y) = c_cur pHat_q(y) / (c_cur pHat_q(y) + c_prev pHat_prev(y)),  m_prev = 1 - m_cur,
+// each pHat on its own frame's surface, with visibility in the tracing variant (2 shadow rays);
+// or, in biased mode with temporalMis = kTemporalMisConfidence, 1/M. Unlike 1/Z and 1/M, the
+// balance heuristic keeps W bounded when the history's surface differs from this one (camera
+// motion, jitter); with 1/Z such W fed back through the history and grew without bound.
 void temporalReuse(ivec2 pixel) {
   GSurface s = loadSurface(pixel);
   Reservoir cur = loadReservoir(pc.inputSlice, pixel);
@@ -95,44 +76,48 @@ void temporalReuse(ivec2 pixel) {
     if (inScreen(pp)) {
       ps = loadPrevSurface(pp);
       float expectedDepth = cameraLinearDepth(uFrame.prevCamera, s.position);
-      if (expectedDepth > 0.0 && similarSurface(s, expectedDepth, ps)) {
+      if (expectedDepth > 0.0 && reusable(s, expectedDepth, ps)) {
         prev = loadReservoir(pc.historySlice, pp);
         prev.M = min(prev.M, pc.temporalCap * max(cur.M, 1.0));
-        havePrev = true;
+        havePrev = prev.M > 0.0;
       }
     }
   }
+  float cCur = cur.M, cPrev = havePrev ? prev.M : 0.0;
 
   Reservoir result = reservoirEmpty();
-  if (pc.biasMode != kBiasUnbiased) {
-    streamCanonical(result, cur, rng);
-    if (havePrev) streamInput(result, s, prev, rng);
-    reservoirFinalize(result, result.M);
-    storeReservoir(pc.outputSlice, pixel, result);
-    return;
+  if (pc.biasMode != kBiasUnbiased && pc.temporalMis == kTemporalMisConfidence) {
+    // 1/M: w_i = (c_i / (c_cur + c_prev)) pHat_q(y_i) W_i.
+    float invC = 1.0 / max(cCur + cPrev, 1e-30);
+    reservoirStreamInput(result, cur, cCur * invC, ownTarget(cur), rngNext(rng));
+    if (havePrev) reservoirStreamInput(result, prev, cPrev * invC, unshadowedTarget(s, prev.lightIndex, prev.uv), rngNext(rng));
+  } else {
+    // Each sample's target in each domain. The canonical sample's own value is its cached
+    // pHat (visible where targets include visibility, since W > 0); the history's is its cached
+    // pHat on last frame's surface.
+    float curHere = ownTarget(cur);
+    float curThere = havePrev && curHere > 0.0 ? misTarget(ps, cur.lightIndex, cur.uv) : 0.0;
+    float prevHere = havePrev && prev.W > 0.0 ? misTarget(s, prev.lightIndex, prev.uv) : 0.0;
+    float prevThere = havePrev ? ownTarget(prev) : 0.0;
+    float mCur = pairwiseCanonicalStart(cPrev) + pairwiseCanonicalTerm(cPrev, cPrev, curThere, cCur, curHere);
+    float mPrev = pairwiseNeighborWeight(cPrev, cPrev, prevThere, cCur, prevHere);
+    reservoirStreamInput(result, cur, mCur, curHere, rngNext(rng));
+    if (havePrev) reservoirStreamInput(result, prev, mPrev, prevHere, rngNext(rng));
   }
-
-  // Each sample's target in each domain. The canonical sample's own value is its cached
-  // pHat (visible, since an occluded initial pick already has W = 0); the history's is its
-  // cached pHat on last frame's surface.
-  float curHere = cur.W > 0.0 ? cur.targetPdf : 0.0;
-  float curThere = havePrev && curHere > 0.0 ? targetWithVisibility(ps, cur.lightIndex, cur.uv) : 0.0;
-  float prevHere = havePrev && prev.W > 0.0 ? targetWithVisibility(s, prev.lightIndex, prev.uv) : 0.0;
-  float prevThere = havePrev ? prev.targetPdf : 0.0;
-  float cCur = cur.M, cPrev = havePrev ? prev.M : 0.0;
-  float mCur = curHere > 0.0 ? cCur * curHere / (cCur * curHere + cPrev * curThere) : 0.0;
-  float denomPrev = cCur * prevHere + cPrev * prevThere;
-  float mPrev = denomPrev > 0.0 ? cPrev * prevThere / denomPrev : 0.0;
-  // w_i = m_i(y_i) pHat_q(y_i) W_i; W = wSum / pHat_q(Y) (normalizer 1).
-  reservoirStream(result, cur.lightIndex, cur.uv, curHere, mCur * curHere * cur.W, rngNext(rng));
-  reservoirStream(result, prev.lightIndex, prev.uv, prevHere, mPrev * prevHere * prev.W, rngNext(rng));
   result.M = cCur + cPrev;
   reservoirFinalize(result, 1.0);
   storeReservoir(pc.outputSlice, pixel, result);
 }
 
-// Spatial: this pixel's reservoir + up to k neighbours drawn uniformly in a disk of the given
-// radius, each kept when its surface is similar.
+// Spatial: this pixel's reservoir (canonical) + up to k neighbours in a disk of spatialRadius
+// pixels (a rotated golden-angle spiral, or independent uniform points), each kept when its
+// surface and material are similar; k = disocclusionNeighbors where temporal reuse found no
+// history for this pixel (its M is no more than this frame's candidates). Pairwise MIS weights
+// (shared/resampling.h), the canonical streamed last with its weight summed over the pairs.
+// Tracing variant: pHat_i V_i(y_c) per neighbour (k shadow rays) and, when a neighbour's sample
+// is chosen, V_q(Y) (keepOwnSupport); the neighbours' samples are streamed with the unshadowed
+// pHat_q, which equals pHat_q V_q wherever this pixel's integrand is non-zero, so the weights
+// still sum to one there.
 void spatialReuse(ivec2 pixel) {
   GSurface s = loadSurface(pixel);
   Reservoir cur = loadReservoir(pc.inputSlice, pixel);
@@ -141,41 +126,57 @@ void spatialReuse(ivec2 pixel) {
     return;
   }
   Rng rng = rngInit(uvec2(pixel), pc.frameIndex, pc.passSeed);
-  Reservoir result = reservoirEmpty();
-  int chosen = streamCanonical(result, cur, rng) ? 0 : -1;
 
+  uint k = pc.spatialNeighbors;
+  if (pc.disocclusionNeighbors > 0u && cur.M <= float(pc.candidates)) k = pc.disocclusionNeighbors;
+  k = min(k, kMaxSpatialNeighbors);
+
+  // The accepted neighbours and their total confidence N, needed before any is streamed.
   ivec2 used[kMaxSpatialNeighbors];
   float usedM[kMaxSpatialNeighbors];
   uint count = 0u;
-  uint k = min(pc.spatialNeighbors, kMaxSpatialNeighbors);
+  float cNeighbors = 0.0;
+  float rotation = rngNext(rng), jitter = rngNext(rng);
   for (uint i = 0u; i < k; ++i) {
-    float radius = pc.spatialRadius * sqrt(rngNext(rng));
-    float angle = kTwoPi * rngNext(rng);
-    ivec2 q = pixel + ivec2(round(radius * vec2(cos(angle), sin(angle))));
+    vec2 offset;
+    if (pc.neighborPattern == kNeighborPatternSpiral) {
+      offset = spiralDiskOffset(i, k, rotation, jitter);
+    } else {
+      float radius = sqrt(rngNext(rng));
+      float angle = kTwoPi * rngNext(rng);
+      offset = radius * vec2(cos(angle), sin(angle));
+    }
+    ivec2 q = pixel + ivec2(round(pc.spatialRadius * offset));
     if (q == pixel || !inScreen(q)) continue;
-    GSurface ns = loadSurface(q);
-    if (!similarSurface(s, s.depth, ns)) continue;
-    Reservoir r = loadReservoir(pc.inputSlice, q);
-    if (streamInput(result, s, r, rng)) chosen = int(count) + 1;
+    if (!reusable(s, s.depth, loadSurface(q))) continue;
+    float m = loadReservoir(pc.inputSlice, q).M;
+    if (!(m > 0.0)) continue;
     used[count] = q;
-    usedM[count] = r.M;
+    usedM[count] = m;
+    cNeighbors += m;
     ++count;
   }
 
-  float normalizer = result.M;
-  bool producibleHere = true;
-  if (pc.biasMode == kBiasUnbiased) {
-    normalizer = 0.0;
-    if (result.lightIndex != kInvalidLight) {
-      producibleHere = chosen == 0 || canProduce(s, result);
-      if (producibleHere) normalizer += cur.M;
-      for (uint j = 0u; j < count; ++j) {
-        if (countsInZ(chosen == int(j) + 1, loadSurface(used[j]), result)) normalizer += usedM[j];
-      }
-    }
+  Reservoir result = reservoirEmpty();
+  float curHere = ownTarget(cur);
+  float mCanonical = pairwiseCanonicalStart(cNeighbors);
+  bool neighborChosen = false;
+  for (uint j = 0u; j < count; ++j) {
+    GSurface ns = loadSurface(used[j]);
+    Reservoir r = loadReservoir(pc.inputSlice, used[j]);
+    // The canonical sample seen from the neighbour: pHat_i(y_c) (x V_i(y_c) when tracing).
+    float curThere = curHere > 0.0 ? misTarget(ns, cur.lightIndex, cur.uv) : 0.0;
+    mCanonical += pairwiseCanonicalTerm(usedM[j], cNeighbors, curThere, cur.M, curHere);
+    // The neighbour's sample here (destination target) and at its own pixel.
+    float nThere = ownTarget(r);
+    float nHere = nThere > 0.0 ? unshadowedTarget(s, r.lightIndex, r.uv) : 0.0;
+    float mi = pairwiseNeighborWeight(usedM[j], cNeighbors, nThere, cur.M, nHere);
+    if (reservoirStreamInput(result, r, mi, nHere, rngNext(rng))) neighborChosen = true;
   }
-  reservoirFinalize(result, normalizer);
-  keepOwnSupport(result, producibleHere);
+  if (reservoirStreamInput(result, cur, mCanonical, curHere, rngNext(rng))) neighborChosen = false;
+  result.M = cur.M + cNeighbors;
+  reservoirFinalize(result, 1.0);
+  if (neighborChosen) keepOwnSupport(result, s);
   storeReservoir(pc.outputSlice, pixel, result);
 }
 
