@@ -107,6 +107,9 @@ void addLightingOptions(CLI::App* cmd, RenderOptions& o) {
                   "Boiling filter strength on the temporal output, 0 (off) to 1; 0.2 drops reservoirs above 41x "
                   "their 16x16 group's mean")
       ->capture_default_str()->check(CLI::Range(0.0f, 1.0f));
+  cmd->add_option("--neighbor-confidence", d.neighborConfidence,
+                  "Spatial reuse: factor on each neighbour's confidence in the pairwise MIS weights (0.001-1)")
+      ->capture_default_str()->check(CLI::Range(0.001f, 1.0f));
   cmd->add_option("--temporal-mis", d.temporalMis,
                   "balance|confidence: temporal weights in biased mode (balance heuristic of unshadowed targets, or 1/M)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, passes::TemporalMis>{

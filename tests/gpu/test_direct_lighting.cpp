@@ -289,16 +289,16 @@ class DirectAnalytic : public GpuTest, public ::testing::WithParamInterface<std:
 //
 // One delta light (point, spot, directional): every estimator is exact, not merely unbiased.
 // Uniform/power pick the one light with p = 1, W = 1; RIS streams M copies of the same light, so
-// W = wSum / pHat = 1 up to float rounding; reuse streams w_i = M_i pHat W_i = M_i pHat and the
-// unbiased 1/Z divides by the same sum of M_i. So after 2 frames (the second one has a valid
-// temporal history) every pixel must match to float precision: we allow 1e-3 relative (+1e-6
-// absolute for the dark outside of the cone), except in the 0.0012 rad band of the hard spot's
-// falloff, where the float cone maths (slope 1000 per unit cosine) is not that precise.
-// The biased 1/M mode is exact only where every neighbour can produce the light: on the spot
-// scenes all neighbours within the 32 px spatial radius of any pixel include some outside the
-// cone (the cone is 16.6 px in radius at 64 x 64), whose M is counted but whose samples are
-// empty, so there it is only asserted not to exceed the closed form; DirectBias measures the
-// loss.
+// W = wSum / pHat = 1 up to float rounding; reuse streams w_i = m_i pHat W_i = m_i pHat, so
+// W = sum of the m_i of the inputs holding the light, and the MIS weights (balance heuristic,
+// pairwise MIS) sum to 1 over the inputs whose target is non-zero there, which are exactly the
+// inputs holding it. So after 2 frames (the second one has a valid temporal history) every pixel
+// must match to float precision: we allow 1e-3 relative (+1e-6 absolute for the dark outside of
+// the cone), except in the 0.0012 rad band of the hard spot's falloff, where the float cone
+// maths (slope 1000 per unit cosine) is not that precise. That includes biased mode on the spot
+// scenes, where the cone (16.6 px in radius at 64 x 64) is smaller than the 32 px spatial
+// radius: a neighbour outside it has pHat = 0 for the light, so pairwise MIS gives it no weight
+// (the 1/M weights before pairwise MIS counted its M and lost ~57 % of the energy; DirectBias).
 //
 // The emissive square is noisy in every mode. B independent batches (a fresh Renderer each, so
 // no temporal history crosses batches, and disjoint frame indices, so disjoint random streams)
@@ -315,7 +315,6 @@ TEST_P(DirectAnalytic, MatchesClosedForm) {
   const std::vector<AnalyticPixel> ex = analyticExpectation(s, W, H);
   const render::RendererSettings rs = settingsFor(W, H, mode, /*lambert=*/true);
   const bool spot = !s.punctualLights.empty() && s.punctualLights[0].type == scene::PunctualLight::Type::Spot;
-  const bool biasedSpatial = mode.mode == DirectMode::Restir && mode.bias == BiasMode::Biased;
 
   std::vector<Region> regions = {{"centre", 0.0, 0.75}};
   if (spot) regions.push_back({"ring inside the cone", 0.9, 1.3});
@@ -329,10 +328,6 @@ TEST_P(DirectAnalytic, MatchesClosedForm) {
       for (uint32_t x = 0; x < W; ++x) {
         const AnalyticPixel& e = ex[size_t(y) * W + x];
         const double v = rgbMean(img.at(x, y));
-        if (biasedSpatial && spot) {
-          ASSERT_LE(v, e.expected * (1 + 1e-3) + 1e-6) << x << "," << y;
-          continue;
-        }
         if (e.inEdgeBand) continue;
         const double err = std::abs(v - e.expected);
         worst = std::max(worst, err / std::max(e.expected, 1e-3));
@@ -342,11 +337,7 @@ TEST_P(DirectAnalytic, MatchesClosedForm) {
       auto [a, b] = regionMeans(img, ex, reg);
       std::cout << fmt::format("[ {} / {} ] {}: rendered {:.6f} expected {:.6f} ratio {:.6f}\n", sceneName, mode.name,
                                reg.name, a, b, a / b);
-      if (biasedSpatial && spot) {
-        EXPECT_LE(a, b * (1 + 1e-3)) << reg.name;
-      } else {
-        EXPECT_NEAR(a / b, 1.0, 1e-3) << reg.name;
-      }
+      EXPECT_NEAR(a / b, 1.0, 1e-3) << reg.name;
     }
     RecordProperty("worst_pixel_rel_error", fmt::format("{:.3g}", worst));
     return;
@@ -407,19 +398,24 @@ TEST_F(DirectAnalyticClosedForm, EmissiveSquareCentreValue) {
   EXPECT_GT((centre - offCentre) / centre, 1e-4);
 }
 
-// ---- Biased energy loss on the spot scenes -----------------------------------------------------
+// ---- Biased energy loss -------------------------------------------------------------------------
 
-// Biased (1/M) spatiotemporal reuse against unbiased (1/Z) on the spot scenes, both noise-free
-// (one delta light, see DirectAnalytic). The biased normaliser counts the M of neighbours
-// outside the cone, which hold no sample, so biased <= unbiased everywhere (1e-4 for rounding);
-// the ratio is recorded per region.
+// Biased spatiotemporal reuse (MIS weights from unshadowed targets) against unbiased (with
+// visibility) at 256 x 256, where the spot cone is 66 px in radius and the 32 px spatial disk of
+// a pixel near its edge reaches well outside. Both are noise-free here (one delta light, see
+// DirectAnalytic). Spot scenes: a neighbour outside the cone has pHat = 0 for the light, so
+// pairwise MIS gives it no weight and biased mode must keep the energy (within 3 %; with the
+// 1/M weights before pairwise MIS it was 0.41 x at 64 x 64). Biased <= unbiased per pixel (1e-4
+// for rounding). Occlusion is where biased mode still loses energy: DirectShadowBias.
 class DirectBias : public GpuTest, public ::testing::WithParamInterface<const char*> {};
 
-TEST_P(DirectBias, BiasedSpotDarkensWhereNeighboursLeaveTheCone) {
+constexpr uint32_t kBiasSize = 256;
+
+TEST_P(DirectBias, BiasedKeepsTheEnergyOfTheSpotCone) {
   RESTIR_REQUIRE_SHARED_SCENES(dir);
   const std::string sceneName = GetParam();
   const scene::Scene s = loadAnalytic(dir, sceneName);
-  const uint32_t W = kAnalyticSize, H = kAnalyticSize;
+  const uint32_t W = kBiasSize, H = kBiasSize;
   const std::vector<AnalyticPixel> ex = analyticExpectation(s, W, H);
   ImageF biased, unbiased;
   renderStill(s, s.cameras[0], settingsFor(W, H, kRestirBiased, true), 0, 2,
@@ -431,10 +427,11 @@ TEST_P(DirectBias, BiasedSpotDarkensWhereNeighboursLeaveTheCone) {
       ASSERT_LE(rgbMean(biased.at(x, y)), rgbMean(unbiased.at(x, y)) * (1 + 1e-4) + 1e-7) << x << "," << y;
   for (const Region& reg : {Region{"centre", 0.0, 0.75}, Region{"ring", 0.9, 1.3}, Region{"cone", 0.0, 1.557}}) {
     const double a = regionMeans(biased, ex, reg).first, b = regionMeans(unbiased, ex, reg).first;
-    std::cout << fmt::format("[ {} ] biased / unbiased, {}: {:.4f} (energy loss {:.1f} %)\n", sceneName, reg.name, a / b,
-                             100 * (1 - a / b));
+    std::cout << fmt::format("[ {} ] biased / unbiased, {}: {:.4f} (energy loss {:.2f} %)\n", sceneName, reg.name,
+                             a / b, 100 * (1 - a / b));
     RecordProperty(std::string("biased_over_unbiased_") + reg.name, fmt::format("{:.4f}", a / b));
     EXPECT_LE(a, b * (1 + 1e-4));
+    EXPECT_GT(a, 0.97 * b) << reg.name;
   }
 }
 
@@ -454,10 +451,11 @@ struct Converged {
 };
 
 // Independent frames (no history): N frames of one renderer; Var[mean] = s^2 / N.
-Converged convergeIndependent(const scene::Scene& s, const ModeCase& m, uint32_t frames, uint32_t first) {
-  PixelStats st(kRoomW, kRoomH);
+Converged convergeIndependent(const scene::Scene& s, const ModeCase& m, uint32_t frames, uint32_t first,
+                              uint32_t w = kRoomW, uint32_t h = kRoomH) {
+  PixelStats st(w, h);
   Converged c;
-  renderStill(s, s.cameras.at(0), settingsFor(kRoomW, kRoomH, m, false), first, frames,
+  renderStill(s, s.cameras.at(0), settingsFor(w, h, m, false), first, frames,
               [&](const render::Renderer& r, uint32_t) {
                 const ImageF img = r.readback(Aov::Direct);
                 st.add(img);
@@ -492,13 +490,14 @@ Converged convergeBatches(const scene::Scene& s, const ModeCase& m, uint32_t bat
 // E[(a - b)^2] = Var a + Var b per pixel and channel, divided by (ref^2 + eps) as compareImages does.
 double expectedRelMse(const Converged& a, const Converged& b, double eps = kRelMseEpsilon) {
   double sum = 0.0;
-  for (size_t p = 0; p < size_t(kRoomW) * kRoomH; ++p)
+  const size_t pixels = size_t(b.mean.width) * b.mean.height;
+  for (size_t p = 0; p < pixels; ++p)
     for (int c = 0; c < 3; ++c) {
       const size_t i = p * 3 + size_t(c);
       const double ref = b.mean.rgba[p * 4 + size_t(c)];
       sum += (a.varianceOfMean[i] + b.varianceOfMean[i]) / (ref * ref + eps);
     }
-  return sum / (double(kRoomW) * kRoomH * 3);
+  return sum / (double(pixels) * 3);
 }
 
 scene::Scene loadRoom(const std::filesystem::path& dir) {
@@ -591,64 +590,63 @@ TEST_F(DirectLightTiles, PresampledRisMatchesRis) {
 
 class DirectOrdering : public GpuTest {};
 
-// Error at equal frame count: for each mode, K = 8 frames from a fresh renderer (frame indices
-// 1000 r .. 1000 r + 7, the same for every mode), relMSE of the last frame against a reference
-// (RIS, 256 independent frames, noise floor printed and asserted below 10 % of the smallest
-// error), averaged over R = 3 repetitions. Uniform selection among 584 lights of strengths
-// spread over three decades, power selection follows the strengths, RIS (32 candidates) adds
-// the BRDF and geometry term, temporal reuse ~20x the candidates: each mean must be at least
-// 10 % below the previous one, and the order must hold in every run (run r of each mode uses
-// the same frame indices). Why 10 % is safe: the measured gaps are 8x, 17x and 3.5x, while
-// the run-to-run spread (printed) is up to a factor 4 for uniform (its relMSE is dominated by
-// a few fireflies: runs 50, 50, 13), a factor 1.8 for power and under 20 % for ris and
-// temporal reuse; the worst run of each mode is still below the best run of the previous.
+// Error at equal frame count on ManyLightsRoom at 256 x 144 (584 lights: emissive triangles,
+// points and spots; occluders; full BRDF). For each mode, K = 4 frames from a fresh renderer
+// (frame indices 1000 r .. 1000 r + 3, the same for every mode; the single-sample modes and RIS
+// render only the last), relMSE of the last frame against RIS accumulated over 64 independent
+// frames, averaged over R = 2 repetitions. The reference's own noise adds its floor (printed,
+// asserted below 10 % of the smallest error) to every mode alike. Uniform selection among
+// lights whose strengths span three decades, power selection, RIS over 32 candidates, temporal
+// reuse (4 frames: 4 x 32 candidates), then spatiotemporal reuse, biased (the default) and
+// unbiased: each must be at least 10 % below the previous, in the mean and in every run.
+// Measured (lavapipe): uniform ~50, power ~5, RIS 0.23, temporal 0.085, spatiotemporal 0.063.
 //
-// Spatial reuse uses a radius of 2 px: the default 32 px is tuned for ~1080p (1.7 % of the
-// width); on a 64 px wide image it reaches half the picture, neighbours' targets differ
-// wildly and the 1/Z (and 1/M) weights, which are not the balance heuristic, then increase
-// the variance (see DirectSpatialReuse). Even at 2 px, at 64 x 36 one pixel spans so much of
-// the room that spatial reuse on top of temporal reuse does not reduce the error by 10 % here
-// (measured: 0.079 vs 0.072, single run); the test asserts spatiotemporal < RIS and records
-// the spatiotemporal / temporal ratio.
-TEST_F(DirectOrdering, ErrorDecreasesFromUniformToTemporalReuse) {
+// The spatial radius is the default 32 px scaled to this image as it stands at 1920 px
+// (32 x 256 / 1920 = 4.3 px, 1.7 % of the width): the unscaled 32 px is 1/8 of this image, a
+// good part of the room, and there the neighbours' lighting differs so much that spatial reuse
+// does not beat temporal reuse on this scene at 4, 8 or 16 frames (measured with pairwise MIS
+// and with the 1/M weights before it: docs/restir.md, "Measured").
+TEST_F(DirectOrdering, ErrorDecreasesFromUniformToSpatiotemporalReuse) {
   RESTIR_REQUIRE_SHARED_SCENES(dir);
   const scene::Scene s = loadRoom(dir);
-  const Converged ref = convergeIndependent(s, kRis, 256, 500000);
-  const ModeCase modes[] = {kUniform, kPower, kRis, kRestirTemporalUnbiased, kRestirUnbiased};
-  const uint32_t K = 8, R = 3;
-  std::vector<double> means, ses;
+  const uint32_t W = 256, H = 144, K = 4, R = 2;
+  const Converged ref = convergeIndependent(s, kRis, 64, 500000, W, H);
+  const ModeCase kTemporalBiased{"RestirTemporalBiased", DirectMode::Restir, ReuseMode::Temporal, BiasMode::Biased, true};
+  const ModeCase modes[] = {kUniform, kPower, kRis, kTemporalBiased, kRestirBiased, kRestirUnbiased};
+  const size_t kTemporalIndex = 3;
+  std::vector<double> means;
   std::vector<std::vector<double>> runs;
   for (const ModeCase& m : modes) {
     std::vector<double> errs;
-    render::RendererSettings rs = settingsFor(kRoomW, kRoomH, m, false);
-    rs.direct.spatialRadius = 2.0f;
+    render::RendererSettings rs = settingsFor(W, H, m, false);
+    rs.direct.spatialRadius = 32.0f * float(W) / 1920.0f;
+    const bool history = m.mode == DirectMode::Restir;
     for (uint32_t rep = 0; rep < R; ++rep) {
       ImageF last;
-      renderStill(s, s.cameras[0], rs, 1000 * rep, K,
+      renderStill(s, s.cameras[0], rs, 1000 * rep + (history ? 0 : K - 1), history ? K : 1,
                   [&](const render::Renderer& r, uint32_t) { last = r.readback(Aov::Direct); });
       errs.push_back(compareImages(last, ref.mean).relMse);
     }
     means.push_back(meanOf(errs));
-    ses.push_back(sampleSd(errs) / std::sqrt(double(R)));
-    std::cout << fmt::format("ManyLightsRoom, frame {}: {:<30} relMSE {:.4g} +- {:.2g} (runs:", K, m.name, means.back(),
-                             ses.back());
+    std::cout << fmt::format("ManyLightsRoom {}x{}, frame {}: {:<30} relMSE {:.4g} (runs:", W, H, K, m.name,
+                             means.back());
     for (double e : errs) std::cout << fmt::format(" {:.4g}", e);
     std::cout << ")\n";
     RecordProperty(std::string("relmse_") + m.name, fmt::format("{:.4g}", means.back()));
     runs.push_back(errs);
   }
-  // The reference's own noise adds mean(Var[ref] / (ref^2 + eps)) to every mode's relMSE.
   const double refFloor = expectedRelMse(ref, ref) / 2;
   std::cout << fmt::format("reference noise floor {:.3g}\n", refFloor);
   EXPECT_LT(refFloor, 0.1 * *std::min_element(means.begin(), means.end()));
-  for (size_t i = 1; i < 4; ++i) {
-    EXPECT_LT(means[i], 0.9 * means[i - 1]) << modes[i].name << " vs " << modes[i - 1].name;
+  for (size_t i = 1; i < std::size(modes); ++i) {
+    // Both spatiotemporal modes are compared with temporal reuse, not with each other.
+    const size_t prev = i > kTemporalIndex ? kTemporalIndex : i - 1;
+    EXPECT_LT(means[i], 0.9 * means[prev]) << modes[i].name << " vs " << modes[prev].name;
     for (uint32_t rep = 0; rep < R; ++rep) {
-      EXPECT_LT(runs[i][rep], runs[i - 1][rep]) << modes[i].name << " vs " << modes[i - 1].name << ", run " << rep;
+      EXPECT_LT(runs[i][rep], runs[prev][rep]) << modes[i].name << " vs " << modes[prev].name << ", run " << rep;
     }
   }
-  EXPECT_LT(means[4], 0.9 * means[2]) << "spatiotemporal vs ris";
-  RecordProperty("spatiotemporal_over_temporal", fmt::format("{:.3f}", means[4] / means[3]));
+  RecordProperty("spatiotemporal_over_temporal", fmt::format("{:.3f}", means[4] / means[kTemporalIndex]));
 }
 
 class DirectSpatialReuse : public GpuTest {};
@@ -799,6 +797,62 @@ struct ShadowScene {
     return cGround < 1.0 ? Kind::Shadow : Kind::Lit;
   }
 };
+
+// Biased mode's energy loss where occlusion differs between neighbours: ShadowScene at 256 x 256
+// (one point light, so both modes are noise-free), biased against unbiased spatiotemporal reuse.
+// A lit pixel near the shadow's edge has neighbours in the shadow; their unshadowed target for
+// the light is as large as its own, so in biased mode pairwise MIS gives them their share of
+// the weight, and they hold no sample (their pick is occluded, W = 0): the pixel darkens by
+// about the share of its neighbours in the shadow. Unbiased mode traces V_i(y) for each
+// neighbour and gives the shadowed ones no weight. Asserted: biased <= unbiased everywhere,
+// equal (1e-3) on lit pixels farther than the spatial radius (plus 2 px) from the shadow, and
+// the lit ground within that radius keeps more than half its energy; the loss is recorded.
+class DirectShadowBias : public GpuTest {};
+
+TEST_F(DirectShadowBias, BiasedLosesEnergyOnlyNearTheShadowEdge) {
+  ShadowScene sc;
+  const uint32_t W = kBiasSize, H = kBiasSize;
+  ImageF biased, unbiased;
+  const render::RendererSettings rsBiased = settingsFor(W, H, kRestirBiased, true);
+  renderStill(sc.t.scene, sc.cam, rsBiased, 0, 2,
+              [&](const render::Renderer& r, uint32_t) { biased = r.readback(Aov::Direct); });
+  renderStill(sc.t.scene, sc.cam, settingsFor(W, H, kRestirUnbiased, true), 0, 2,
+              [&](const render::Renderer& r, uint32_t) { unbiased = r.readback(Aov::Direct); });
+  // Ground metres per pixel: the camera at z = 5 sees 5 m across the ground (tan(fov / 2) = 0.5).
+  const double metresPerPixel = 5.0 / W;
+  const double nearBand = (rsBiased.direct.spatialRadius + 2.0) * metresPerPixel;
+  const DCamera dc(sc.cam, W, H);
+  double nearA = 0, nearB = 0, allA = 0, allB = 0;
+  size_t nearCount = 0, farCount = 0;
+  for (uint32_t y = 0; y < H; ++y)
+    for (uint32_t x = 0; x < W; ++x) {
+      const double a = rgbMean(biased.at(x, y)), b = rgbMean(unbiased.at(x, y));
+      ASSERT_LE(a, b * (1 + 1e-4) + 1e-7) << x << "," << y;
+      if (sc.classify(x, y, W, H) != ShadowScene::Kind::Lit) continue;
+      glm::dvec3 ground(0.0);
+      intersectPlane(dc.position, dc.ray({x + 0.5, y + 0.5}, {double(W), double(H)}), {0, 0, 1}, 0.0, ground);
+      // Distance from the shadow square |x|, |y| < 1 on the ground.
+      const double dx = std::max(0.0, std::abs(ground.x) - 1.0), dy = std::max(0.0, std::abs(ground.y) - 1.0);
+      allA += a;
+      allB += b;
+      if (std::hypot(dx, dy) > nearBand) {
+        ASSERT_NEAR(a, b, 1e-3 * b + 1e-7) << x << "," << y << ": far from the shadow, biased must be exact";
+        ++farCount;
+      } else {
+        nearA += a;
+        nearB += b;
+        ++nearCount;
+      }
+    }
+  std::cout << fmt::format("ShadowScene {} x {}: biased / unbiased, lit pixels within {:.2f} m of the shadow: {:.4f} "
+                           "({} pixels); all lit pixels: {:.4f}\n",
+                           W, H, nearBand, nearA / nearB, nearCount, allA / allB);
+  RecordProperty("biased_over_unbiased_near_shadow", fmt::format("{:.4f}", nearA / nearB));
+  RecordProperty("biased_over_unbiased_lit", fmt::format("{:.4f}", allA / allB));
+  EXPECT_GT(farCount, 1000u);
+  EXPECT_GT(nearCount, 1000u);
+  EXPECT_GT(nearA, 0.5 * nearB);
+}
 
 class DirectAov : public GpuTest, public ::testing::WithParamInterface<ModeCase> {};
 

@@ -161,6 +161,7 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
   c.disocclusionNeighbors = s.temporal() ? std::min(s.disocclusionNeighbors, shared::kMaxSpatialNeighbors) : 0u;
   c.materialThreshold = s.materialThreshold;
   c.boilingFilterStrength = std::clamp(s.boilingFilterStrength, 0.0f, 1.0f);
+  c.neighborConfidence = std::clamp(s.neighborConfidence, 1e-3f, 1.0f);
   c.temporalMis = s.temporalMis == TemporalMis::Balance ? shared::kTemporalMisBalance : shared::kTemporalMisConfidence;
   c.lobes = s.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll;
   c.bsdfMis = s.bsdfMis ? 1u : 0u;

@@ -97,6 +97,7 @@ struct DirectLightingConstants {
   uint disocclusionNeighbors;  // spatial: k where the canonical reservoir found no temporal history (M <= candidates);
                                // 0 = spatialNeighbors everywhere
   uint temporalMis;         // temporal, biased mode: kTemporalMis*
+  float neighborConfidence; // spatial: factor on each neighbour's confidence c_i in the MIS weights (0, 1]
 };
 
 RT_END_NAMESPACE

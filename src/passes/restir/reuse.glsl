@@ -113,7 +113,8 @@ void temporalReuse(ivec2 pixel) {
 // pixels (a rotated golden-angle spiral, or independent uniform points), each kept when its
 // surface and material are similar; k = disocclusionNeighbors where temporal reuse found no
 // history for this pixel (its M is no more than this frame's candidates). Pairwise MIS weights
-// (shared/resampling.h), the canonical streamed last with its weight summed over the pairs.
+// (shared/resampling.h), the canonical streamed last with its weight summed over the pairs; each
+// neighbour's confidence is its M x neighborConfidence, the canonical's its own M.
 // Tracing variant: pHat_i V_i(y_c) per neighbour (k shadow rays) and, when a neighbour's sample
 // is chosen, V_q(Y) (keepOwnSupport); the neighbours' samples are streamed with the unshadowed
 // pHat_q, which equals pHat_q V_q wherever this pixel's integrand is non-zero, so the weights
@@ -149,7 +150,7 @@ void spatialReuse(ivec2 pixel) {
     ivec2 q = pixel + ivec2(round(pc.spatialRadius * offset));
     if (q == pixel || !inScreen(q)) continue;
     if (!reusable(s, s.depth, loadSurface(q))) continue;
-    float m = loadReservoir(pc.inputSlice, q).M;
+    float m = pc.neighborConfidence * loadReservoir(pc.inputSlice, q).M;
     if (!(m > 0.0)) continue;
     used[count] = q;
     usedM[count] = m;
@@ -174,7 +175,7 @@ void spatialReuse(ivec2 pixel) {
     if (reservoirStreamInput(result, r, mi, nHere, rngNext(rng))) neighborChosen = true;
   }
   if (reservoirStreamInput(result, cur, mCanonical, curHere, rngNext(rng))) neighborChosen = false;
-  result.M = cur.M + cNeighbors;
+  result.M = cur.M + cNeighbors / max(pc.neighborConfidence, 1e-6);
   reservoirFinalize(result, 1.0);
   if (neighborChosen) keepOwnSupport(result, s);
   storeReservoir(pc.outputSlice, pixel, result);
