@@ -57,12 +57,12 @@ struct DirectLightingSettings {
   // Temporal weights in biased mode: the balance heuristic of the unshadowed targets, or 1/M.
   // (Unbiased mode always uses the balance heuristic, with visibility when it is traced.)
   TemporalMis temporalMis = TemporalMis::Balance;
-  // Spatial: factor (0, 1] on each neighbour's confidence (its M) in the pairwise MIS weights; the
-  // canonical reservoir keeps its own. Any factor keeps the weights summing to one (unbiased).
-  // 1 weighs a neighbour like the pixel itself; 0.2 makes 5 neighbours together count as much
-  // as the pixel's own reservoir, so a converged temporal history is not outvoted by
-  // neighbours whose targets differ (measured: docs/restir.md), while a pixel without history
-  // (small M) still takes most of its weight from its neighbours.
+  // Spatial: factor (0, 1] on each neighbour's confidence (its M) in the pairwise MIS weights
+  // where the pixel's own reservoir has temporal history (M > candidates; without history the
+  // neighbours count in full); the canonical reservoir keeps its own. Any factor keeps the
+  // weights summing to one (unbiased). 1 weighs a neighbour like the pixel itself; 0.2 makes 5
+  // neighbours together count as much as the pixel's own converged reservoir, so it is not
+  // outvoted by neighbours whose targets differ (measured: docs/restir.md).
   float neighborConfidence = 0.2f;
   bool lambertOnly = false;                 // diffuse lobe only, in target and shading
   // Set by the renderer when the indirect pass runs: shade weights its light samples by the

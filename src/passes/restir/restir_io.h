@@ -97,7 +97,8 @@ struct DirectLightingConstants {
   uint disocclusionNeighbors;  // spatial: k where the canonical reservoir found no temporal history (M <= candidates);
                                // 0 = spatialNeighbors everywhere
   uint temporalMis;         // temporal, biased mode: kTemporalMis*
-  float neighborConfidence; // spatial: factor on each neighbour's confidence c_i in the MIS weights (0, 1]
+  float neighborConfidence; // spatial: factor (0, 1] on each neighbour's confidence c_i in the MIS weights
+                            // where the canonical reservoir has temporal history (M > candidates)
 };
 
 RT_END_NAMESPACE

@@ -114,7 +114,8 @@ void temporalReuse(ivec2 pixel) {
 // surface and material are similar; k = disocclusionNeighbors where temporal reuse found no
 // history for this pixel (its M is no more than this frame's candidates). Pairwise MIS weights
 // (shared/resampling.h), the canonical streamed last with its weight summed over the pairs; each
-// neighbour's confidence is its M x neighborConfidence, the canonical's its own M.
+// neighbour's confidence is its M x neighborConfidence where the canonical reservoir has
+// temporal history (else its M), the canonical's its own M.
 // Tracing variant: pHat_i V_i(y_c) per neighbour (k shadow rays) and, when a neighbour's sample
 // is chosen, V_q(Y) (keepOwnSupport); the neighbours' samples are streamed with the unshadowed
 // pHat_q, which equals pHat_q V_q wherever this pixel's integrand is non-zero, so the weights
@@ -137,6 +138,10 @@ void spatialReuse(ivec2 pixel) {
   float usedM[kMaxSpatialNeighbors];
   uint count = 0u;
   float cNeighbors = 0.0;
+  // Neighbour confidence factor: only for a canonical reservoir with temporal history (more
+  // than this frame's candidates); one without (spatial-only reuse, disocclusion) is no better
+  // than its neighbours' and weighs them in full.
+  float neighborFactor = cur.M > float(pc.candidates) ? pc.neighborConfidence : 1.0;
   float rotation = rngNext(rng), jitter = rngNext(rng);
   for (uint i = 0u; i < k; ++i) {
     vec2 offset;
@@ -150,7 +155,7 @@ void spatialReuse(ivec2 pixel) {
     ivec2 q = pixel + ivec2(round(pc.spatialRadius * offset));
     if (q == pixel || !inScreen(q)) continue;
     if (!reusable(s, s.depth, loadSurface(q))) continue;
-    float m = pc.neighborConfidence * loadReservoir(pc.inputSlice, q).M;
+    float m = neighborFactor * loadReservoir(pc.inputSlice, q).M;
     if (!(m > 0.0)) continue;
     used[count] = q;
     usedM[count] = m;
@@ -175,7 +180,7 @@ void spatialReuse(ivec2 pixel) {
     if (reservoirStreamInput(result, r, mi, nHere, rngNext(rng))) neighborChosen = true;
   }
   if (reservoirStreamInput(result, cur, mCanonical, curHere, rngNext(rng))) neighborChosen = false;
-  result.M = cur.M + cNeighbors / max(pc.neighborConfidence, 1e-6);
+  result.M = cur.M + cNeighbors / neighborFactor;
   reservoirFinalize(result, 1.0);
   if (neighborChosen) keepOwnSupport(result, s);
   storeReservoir(pc.outputSlice, pixel, result);
