@@ -45,7 +45,7 @@ class DirectLightingPass : public render::Pass {
   vk::Image m_debug;
   vk::DescriptorSet m_set;
   std::unique_ptr<vk::RayTracingPipeline> m_initial, m_shade, m_temporalVisibility, m_spatialVisibility;
-  std::unique_ptr<vk::ComputePipeline> m_temporal, m_spatial, m_presample;
+  std::unique_ptr<vk::ComputePipeline> m_temporal, m_spatial, m_presample, m_boilingFilter;
   vk::Buffer m_tiles;
   uint32_t m_tileCapacity = 0;  // entries m_tiles holds
   bool m_historyValid = false;

@@ -22,6 +22,8 @@ enum class ReuseMode { None, Temporal, Spatial, Spatiotemporal };
 enum class LightSource { Uniform, Power };
 enum class BiasMode { Biased, Unbiased };
 enum class LightTiles { Off, On, Auto };
+enum class NeighborPattern { Random, Spiral };   // restir_io.h kNeighborPattern*
+enum class TemporalMis { Confidence, Balance };  // restir_io.h kTemporalMis*
 
 inline constexpr settings::Choice<DirectMode> kDirectModeChoices[] = {{"preview", DirectMode::Preview},
                                                                        {"uniform", DirectMode::Uniform},
@@ -38,6 +40,10 @@ inline constexpr settings::Choice<BiasMode> kBiasModeChoices[] = {{"biased", Bia
                                                                    {"unbiased", BiasMode::Unbiased}};
 inline constexpr settings::Choice<LightTiles> kLightTilesChoices[] = {
     {"auto", LightTiles::Auto}, {"on", LightTiles::On}, {"off", LightTiles::Off}};
+inline constexpr settings::Choice<NeighborPattern> kNeighborPatternChoices[] = {
+    {"spiral", NeighborPattern::Spiral}, {"random", NeighborPattern::Random}};
+inline constexpr settings::Choice<TemporalMis> kTemporalMisChoices[] = {{"balance", TemporalMis::Balance},
+                                                                         {"confidence", TemporalMis::Confidence}};
 
 struct DirectLightingSettings {
   DirectMode mode = DirectMode::Restir;
@@ -53,6 +59,30 @@ struct DirectLightingSettings {
   float spatialRadius = 32.0f;              // pixels
   uint32_t spatialIterations = 1;
   bool spatialFeedback = false;             // feed the spatial output into next frame's history
+  // Spatial neighbour offsets: a golden-angle spiral rotated per pixel and frame (stratified over
+  // the disk, shared/resampling.h spiralDiskOffset), or independent uniform points (may clump).
+  NeighborPattern neighborPattern = NeighborPattern::Spiral;
+  // Spatial neighbours (k) of a pixel whose temporal reuse found no history this frame (its M is
+  // no more than `candidates`: disocclusion, screen edge, first frame), at most
+  // kMaxSpatialNeighbors; 0 = spatialNeighbors everywhere. Only with temporal reuse.
+  uint32_t disocclusionNeighbors = 8;
+  // Reuse (temporal and spatial): largest absolute difference of perceptual roughness,
+  // metalness and each linear base-colour channel (all in [0,1]) between the surfaces; >= 1 off.
+  float materialThreshold = 0.25f;
+  // Boiling filter on the temporal output (RTXDI): (0, 1], a reservoir whose pHat W exceeds
+  // (10 / strength - 9) x the mean of its 16 x 16 pixel group is replaced by this frame's
+  // initial reservoir (0.2 = 41 x); 0 = off.
+  float boilingFilterStrength = 0.0f;
+  // Temporal weights in biased mode: the balance heuristic of the unshadowed targets, or 1/M.
+  // (Unbiased mode always uses the balance heuristic, with visibility when it is traced.)
+  TemporalMis temporalMis = TemporalMis::Balance;
+  // Spatial: factor (0, 1] on each neighbour's confidence (its M) in the pairwise MIS weights
+  // where the pixel's own reservoir has temporal history (M > candidates; without history the
+  // neighbours count in full); the canonical reservoir keeps its own. Any factor keeps the
+  // weights summing to one (unbiased). 1 weighs a neighbour like the pixel itself; 0.2 makes 5
+  // neighbours together count as much as the pixel's own converged reservoir, so it is not
+  // outvoted by neighbours whose targets differ (measured: docs/restir.md).
+  float neighborConfidence = 0.2f;
   bool lambertOnly = false;                 // diffuse lobe only, in target and shading (indirect paths too)
   LightTiles lightTiles = LightTiles::Auto;  // presample candidates into light tiles (restir_io.h)
   uint32_t lightTileCount = 128;            // tiles per frame
@@ -68,8 +98,9 @@ struct DirectLightingSettings {
       settings::Choices<DirectMode>(kDirectModeChoices));
     v(reuse, {"reuse", "ReSTIR reuse"}, settings::Choices<ReuseMode>(kReuseModeChoices));
     v(source, {"light-source", "Candidate distribution of ris/restir"}, settings::Choices<LightSource>(kLightSourceChoices));
-    v(bias, {"bias", "Reservoir combination: biased (1/M weights) or unbiased (balance heuristic in temporal, 1/Z in "
-                     "spatial reuse; with a shadow ray per input when --visibility-reuse is on)"},
+    v(bias, {"bias", "Reservoir combination (balance heuristic in temporal, pairwise MIS in spatial reuse): biased "
+                     "(weights from unshadowed targets) or unbiased (with visibility, shadow rays per input, when "
+                     "--visibility-reuse is on)"},
       settings::Choices<BiasMode>(kBiasModeChoices));
     v(candidates, {"candidates", "Initial RIS candidates per pixel (M)"}, Range<uint32_t>{1, 1024});
     v(visibilityReuse, {"visibility-reuse", "Shadow ray on the initial pick, occluded picks get W = 0 (restir only)"});
@@ -83,6 +114,24 @@ struct DirectLightingSettings {
     v(spatialRadius, {"spatial-radius", "Spatial reuse: radius of the neighbour disk", "px"}, Range<float>{0.0f, 4096.0f});
     v(spatialIterations, {"spatial-iterations", "Spatial reuse: iterations"}, Range<uint32_t>{1, kMaxSpatialIterations});
     v(spatialFeedback, {"spatial-feedback", "Feed the spatial output into next frame's temporal history"});
+    v(neighborPattern, {"spatial-pattern", "Spatial neighbours on a per-pixel rotated golden-angle spiral, or "
+                                           "independent points"},
+      settings::Choices<NeighborPattern>(kNeighborPatternChoices));
+    v(disocclusionNeighbors, {"disocclusion-neighbors", "Spatial neighbours where temporal reuse found no history "
+                                                        "(0 = --spatial-neighbors)"},
+      Range<uint32_t>{0, shared::kMaxSpatialNeighbors});
+    v(materialThreshold, {"material-threshold", "Reuse: maximum roughness, metalness or base-colour channel "
+                                                "difference (>= 1: off)"},
+      Range<float>{0.0f, 1.0f});
+    v(boilingFilterStrength, {"boiling-filter", "Boiling filter strength on the temporal output, 0 (off) to 1; 0.2 "
+                                                "drops reservoirs above 41x their 16x16 group's mean"},
+      Range<float>{0.0f, 1.0f});
+    v(neighborConfidence, {"neighbor-confidence", "Spatial reuse: factor on each neighbour's confidence in the "
+                                                  "pairwise MIS weights"},
+      Range<float>{0.001f, 1.0f});
+    v(temporalMis, {"temporal-mis", "Temporal weights in biased mode: balance heuristic of unshadowed targets, or "
+                                    "confidence (1/M)"},
+      settings::Choices<TemporalMis>(kTemporalMisChoices));
     v(lambertOnly, {"lambert", "Diffuse lobe only, in direct and indirect lighting (analytic comparisons with "
                                "Lambertian references)"});
     v(lightTiles, {"light-tiles", "Presample candidates into light tiles each frame (coherent light reads; "
