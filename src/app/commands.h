@@ -80,6 +80,9 @@ struct BenchOptions {
 };
 int runBench(const BenchOptions& options);
 int runDevices();
-int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap);
+// `restir compare`: prints relMSE, RMSE, PSNR, the means and the worst-pixel statistics
+// (core/metrics.h); optionally writes the heat map (PNG) and the numbers as JSON.
+int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap,
+               const std::string& json);
 
 }  // namespace restir::app

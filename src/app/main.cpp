@@ -105,11 +105,14 @@ int main(int argc, char** argv) {
 
   cli.add_subcommand("devices", "List Vulkan devices and whether each can run restir");
 
-  std::string compareA, compareB, heatmap;
-  CLI::App* compareCmd = cli.add_subcommand("compare", "Compare two EXR images: relMSE (epsilon 0.01), RMSE, PSNR");
+  std::string compareA, compareB, heatmap, compareJson;
+  CLI::App* compareCmd = cli.add_subcommand("compare", "Compare two EXR images: relMSE (epsilon 0.01), RMSE, PSNR, what the worst pixels hold");
   compareCmd->add_option("test", compareA, "Image to measure (.exr)")->required();
   compareCmd->add_option("reference", compareB, "Reference image (.exr)")->required();
   compareCmd->add_option("--heatmap", heatmap, "Write a per-pixel relative-error heat map (PNG)");
+  compareCmd->add_option("--json", compareJson,
+                         "Write the numbers as JSON (rel_mse, rmse, psnr_db, means, worst_1pct_share, "
+                         "pixel_rel_mse_p99, pixel_rel_mse_max, worst_pixel)");
 
   try {
     cli.parse(argc, argv);
@@ -133,7 +136,7 @@ int main(int argc, char** argv) {
     }
     if (cli.got_subcommand("devices")) return app::runDevices();
     if (cli.got_subcommand("bench")) return app::runBench(bench);
-    if (cli.got_subcommand("compare")) return app::runCompare(compareA, compareB, heatmap);
+    if (cli.got_subcommand("compare")) return app::runCompare(compareA, compareB, heatmap, compareJson);
     return app::runRender(render);
   } catch (const Error& e) {
     std::fprintf(stderr, "restir: %s\n", e.what());

@@ -2,9 +2,11 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 
 #include <fmt/format.h>
+#include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
@@ -50,8 +52,20 @@ nlohmann::json directSettingsJson(const passes::DirectLightingSettings& d) {
   };
 }
 
+// A camera as a --camera-path keyframe would give it (position, target one unit ahead, up,
+// yfov_degrees), so a script can render a still view of any frame of a path.
+nlohmann::json cameraJson(const scene::Camera& c) {
+  const glm::vec3 target = c.position + c.forward;
+  return {{"position", {c.position.x, c.position.y, c.position.z}},
+          {"forward", {c.forward.x, c.forward.y, c.forward.z}},
+          {"target", {target.x, target.y, target.z}},
+          {"up", {c.up.x, c.up.y, c.up.z}},
+          {"yfov_degrees", glm::degrees(c.yfov)}};
+}
+
+// lastFrame: the index of the frame the run ended on (its camera goes into "last_frame_camera").
 nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const vk::Context& ctx,
-                         const render::Renderer& renderer) {
+                         const render::Renderer& renderer, uint32_t lastFrame) {
   const auto& st = renderer.gpuScene().stats();
   return {
       {"scene", setup.scene.source},
@@ -86,14 +100,19 @@ nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const
       {"reference_samples", renderer.referenceSamples()},
       {"reference_batch", renderer.referenceBatchSize()},
       {"denoise", enumName(kDenoiseModes, options.denoise.mode)},
+      {"last_frame", lastFrame},
+      {"last_frame_camera", cameraJson(setup.cameraAt(float(lastFrame)))},
   };
 }
 
 // Reference mode: --spp samples per pixel in batches of referenceBatchSize() (one submit each),
-// with a progress bar on a terminal.
+// with a progress bar on a terminal. The image is that of frame --frames - 1, the frame realtime
+// mode writes: its camera on the --camera-path and its animation time (instance motion), so a
+// reference for frame N of a moving camera is `--mode reference --frames N+1`.
 void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, const RenderOptions& options) {
   render::FrameInput input;
-  input.camera = setup.cameraAt(0.0f);
+  input.frame = float(options.frames - 1);
+  input.camera = setup.cameraAt(input.frame);
   input.prevCamera = input.camera;
   std::optional<ProgressBar> progress;
   if (!options.quiet) progress.emplace("reference", options.spp);
@@ -154,7 +173,9 @@ int runRender(const RenderOptions& options) {
     writePng(options.out, beauty || aov == render::Aov::Albedo ? raw : render::displayAov(aov, raw), png);
   }
   log::info("wrote {} ({}x{}, {} frame(s))", options.out, options.width, options.height, options.frames);
-  if (!options.stats.empty()) writeStatsJson(options.stats, statsMeta(options, setup, ctx, renderer), renderer.timings());
+  if (!options.stats.empty()) {
+    writeStatsJson(options.stats, statsMeta(options, setup, ctx, renderer, options.frames - 1), renderer.timings());
+  }
   checkValidation(ctx);
   return 0;
 }
@@ -169,7 +190,7 @@ int runBench(const BenchOptions& options) {
   for (uint32_t f = 0; f < options.warmup; ++f) renderFrame(renderer, setup, f);
   renderer.clearTimings();
   for (uint32_t f = 0; f < ro.frames; ++f) renderFrame(renderer, setup, options.warmup + f);
-  nlohmann::json meta = statsMeta(ro, setup, ctx, renderer);
+  nlohmann::json meta = statsMeta(ro, setup, ctx, renderer, options.warmup + ro.frames - 1);
   meta["warmup_frames"] = options.warmup;
   writeStatsJson(options.json, meta, renderer.timings());
   if (ro.quiet) {
@@ -203,20 +224,51 @@ int runDevices() {
   return any ? 0 : 1;
 }
 
-int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap) {
+int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap,
+               const std::string& json) {
   ImageF a = readExr(test);
   ImageF b = readExr(reference);
   if (a.width != b.width || a.height != b.height) {
     throw Error(fmt::format("{}: size {}x{} differs from {} ({}x{})", test, a.width, a.height, reference, b.width,
                             b.height));
   }
-  ImageError e = compareImages(a, b);
+  const ImageError e = compareImages(a, b);
   std::printf("relMSE: %.6g\nRMSE: %.6g\nPSNR: %.4f\nmean: %.6g %.6g\n", e.relMse, e.rmse, e.psnr, e.meanA, e.meanB);
+  std::printf("worst 1%% share: %.4f\npixel relMSE p99: %.6g\npixel relMSE max: %.6g at (%u, %u), test %.6g, reference %.6g\n",
+              e.worstPercentShare, e.pixelRelMseP99, e.pixelRelMseMax, e.worstX, e.worstY, e.worstTest,
+              e.worstReference);
   if (!heatmap.empty()) {
     PngOptions png;
     png.toneMap = ToneMap::None;
     png.srgbEncode = false;
     writePng(heatmap, errorHeatmap(a, b), png);
+  }
+  if (!json.empty()) {
+    // Non-finite numbers (PSNR of identical images, NaN pixels) are written as null.
+    const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    const nlohmann::json out = {
+        {"test", test},
+        {"reference", reference},
+        {"width", a.width},
+        {"height", a.height},
+        {"epsilon", kRelMseEpsilon},
+        {"rel_mse", number(e.relMse)},
+        {"rmse", number(e.rmse)},
+        {"psnr_db", number(e.psnr)},
+        {"mean_test", number(e.meanA)},
+        {"mean_reference", number(e.meanB)},
+        {"mean_ratio", number(e.meanB != 0.0 ? e.meanA / e.meanB : std::nan(""))},
+        {"worst_1pct_share", number(e.worstPercentShare)},
+        {"pixel_rel_mse_p99", number(e.pixelRelMseP99)},
+        {"pixel_rel_mse_max", number(e.pixelRelMseMax)},
+        {"worst_pixel",
+         {{"x", e.worstX}, {"y", e.worstY}, {"test", number(e.worstTest)}, {"reference", number(e.worstReference)}}},
+    };
+    const std::filesystem::path path(json);
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    std::ofstream file(json);
+    file << out.dump(2) << "\n";
+    if (!file) throw Error(fmt::format("--json {}: cannot write the file", json));
   }
   return 0;
 }

@@ -1,12 +1,14 @@
-// Image error metrics (relMSE, RMSE, PSNR) and the false-colour error heat map, used by
-// `restir compare` and the image-quality tests.
+// Image error metrics (relMSE, RMSE, PSNR, what share the worst pixels hold) and the false-colour
+// error heat map, used by `restir compare` and the image-quality tests.
 #include "core/metrics.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -48,27 +50,63 @@ std::array<float, 3> inferno(float t) {
 ImageError compareImages(const ImageF& test, const ImageF& reference, double epsilon) {
   requireSameSize(test, reference);
   const size_t pixelCount = size_t(test.width) * test.height;
+  ImageError result;
+  if (pixelCount == 0) return result;
+  // Per-pixel relative squared error e_i (mean over RGB); non-finite values sort as the largest.
+  std::vector<double> pixelRel(pixelCount);
   double relSum = 0.0, sqSum = 0.0, sumA = 0.0, sumB = 0.0;
+  double worst = -1.0;
+  size_t worstIndex = 0;
   for (size_t i = 0; i < pixelCount; ++i) {
+    double rel = 0.0;
     for (size_t c = 0; c < 3; ++c) {
       const double a = test.rgba[i * 4 + c];
       const double b = reference.rgba[i * 4 + c];
       const double d2 = (a - b) * (a - b);
-      relSum += d2 / (b * b + epsilon);
+      rel += d2 / (b * b + epsilon);
       sqSum += d2;
       sumA += a;
       sumB += b;
     }
+    relSum += rel;
+    const double e = std::isnan(rel) ? std::numeric_limits<double>::infinity() : rel / 3.0;
+    pixelRel[i] = e;
+    if (e > worst) {
+      worst = e;
+      worstIndex = i;
+    }
   }
-  ImageError result;
   const double n = double(pixelCount) * 3.0;
-  if (n == 0.0) return result;
   const double mse = sqSum / n;
   result.relMse = relSum / n;
   result.rmse = std::sqrt(mse);
   result.psnr = mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
   result.meanA = sumA / n;
   result.meanB = sumB / n;
+
+  result.pixelRelMseMax = std::isnan(relSum) ? std::numeric_limits<double>::quiet_NaN() : worst;
+  result.worstX = uint32_t(worstIndex % test.width);
+  result.worstY = uint32_t(worstIndex / test.width);
+  for (size_t c = 0; c < 3; ++c) {
+    result.worstTest += test.rgba[worstIndex * 4 + c] / 3.0;
+    result.worstReference += reference.rgba[worstIndex * 4 + c] / 3.0;
+  }
+  // Descending order; the worst 1 % are the first ceil(N / 100).
+  std::sort(pixelRel.begin(), pixelRel.end(), std::greater<double>());
+  const size_t worstCount = (pixelCount + 99) / 100;
+  double worstSum = 0.0;
+  for (size_t i = 0; i < worstCount; ++i) worstSum += pixelRel[i];
+  const double total = relSum / 3.0;
+  result.worstPercentShare = total > 0.0 ? std::min(1.0, worstSum / total) : 0.0;
+  if (!std::isfinite(total)) result.worstPercentShare = std::numeric_limits<double>::quiet_NaN();
+  // percentile() of core/stats.h on the ascending order: rank 0.99 (N - 1) from the bottom.
+  const double rank = 0.99 * double(pixelCount - 1);
+  const size_t below = size_t(rank);
+  const size_t above = std::min(below + 1, pixelCount - 1);
+  const double lo = pixelRel[pixelCount - 1 - below], hi = pixelRel[pixelCount - 1 - above];
+  const double f = rank - double(below);
+  // lo <= hi; an infinite rank value is taken as it is (inf - inf would be NaN).
+  result.pixelRelMseP99 = std::isinf(hi) ? (f > 0.0 ? hi : lo) : lo + (hi - lo) * f;
   return result;
 }
 

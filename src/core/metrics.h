@@ -11,11 +11,24 @@ struct ImageError {
   double psnr = 0.0;    // 10 log10(1 / MSE) with peak 1 (dB); +inf when identical
   double meanA = 0.0;   // mean RGB value of the test image
   double meanB = 0.0;   // mean RGB value of the reference
+
+  // What the error is made of. e_i is pixel i's relative squared error, the mean over RGB of
+  // (a - b)^2 / (b^2 + epsilon), so relMse is the mean of e_i over the pixels.
+  double worstPercentShare = 0.0;  // share of sum(e_i) held by the ceil(N / 100) pixels of
+                                   // largest e_i, in [0, 1] (0.01 when every pixel errs alike,
+                                   // near 1 when a few fireflies hold the error); 0 if no error
+  double pixelRelMseP99 = 0.0;     // 99th percentile of e_i (core/stats.h percentile: linear
+                                   // interpolation between closest ranks)
+  double pixelRelMseMax = 0.0;     // the worst pixel's e_i
+  uint32_t worstX = 0, worstY = 0;  // where it is (x right, y down; the first one in row order)
+  double worstTest = 0.0;           // mean RGB of the test image at the worst pixel
+  double worstReference = 0.0;      // mean RGB of the reference at the worst pixel
 };
 
 constexpr double kRelMseEpsilon = 0.01;
 
-// Throws restir::Error if the sizes differ.
+// Throws restir::Error if the sizes differ. A non-finite e_i (NaN or infinity in the test image)
+// counts as the largest error in the worst-pixel statistics.
 ImageError compareImages(const ImageF& test, const ImageF& reference,
                          double epsilon = kRelMseEpsilon);
 

@@ -1,7 +1,10 @@
 // The built-in scenes (no files): "default" (a lit room with a material sweep and 1,928 small
-// lights), "many-lights" (N emissive triangles over a ground plane, up to millions) and "plane"
-// (an analytic test plane). Reached through makeBuiltinScene / loadScene("builtin:NAME").
+// lights), "many-lights" (N emissive triangles over a ground plane, up to millions), "plane"
+// (an analytic test plane) and "small-lights" (small lights among occluders over glossy
+// surfaces). Reached through makeBuiltinScene / loadScene("builtin:NAME").
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 #include <glm/gtc/constants.hpp>
@@ -303,6 +306,194 @@ Scene makeManyLightsScene(uint32_t lightCount) {
   return scene;
 }
 
+// ---- builtin:small-lights ----------------------------------------------------------------------
+// A closed hall, x in [-8, 8], y in [0, 5], z in [-8, 6] m (the camera stands inside, near +z):
+// a glossy metal floor, rough dielectric walls and ceiling, 3 rows of 6 pillars and 15 boxes
+// between them (glossy metal and rough dielectric alternating), and 2,840 small emissive quads
+// (6 cm squares) close to them, so that most lights are hidden from most points by an occluder
+// and every glossy surface reflects many of them.
+constexpr float kHallHalfWidth = 8.0f;   // metres: walls at x = -8, +8
+constexpr float kHallHeight = 5.0f;      // metres: ceiling at y = 5
+constexpr float kHallBack = -8.0f;       // metres: back wall at z = -8
+constexpr float kHallFront = 6.0f;       // metres: front wall at z = 6
+constexpr float kSmallLightHalfSize = 0.03f;  // metres: half the side of each light quad
+constexpr float kSmallLightGap = 0.02f;       // metres: lights on a surface sit this far off it
+constexpr float kSmallLightRadiance = 20.0f;  // emissiveFactor of the brightest channel
+constexpr uint32_t kSmallLightHues = 8;       // coloured lights' hues (the rest are warm white)
+constexpr float kColouredFraction = 0.3f;     // share of the lights that are coloured
+constexpr uint32_t kLightsPerPillarFace = 10;
+constexpr uint32_t kLightsAroundBox = 8;
+constexpr uint32_t kWallLightsBack = 40;      // per row, 2 rows
+constexpr uint32_t kWallLightsSide = 30;      // per row and side wall, 2 rows
+constexpr uint32_t kHangingLights = 1800;     // double-sided, near a pillar, random orientation
+constexpr float kHangingMinGap = 0.1f;        // metres: from every pillar and box ...
+constexpr float kHangingMaxGap = 0.6f;        // ... and at most this far from their own pillar
+
+// Appends a w x h rectangle centred at `center` facing `normal`, `tangent` (unit, perpendicular
+// to the normal) along its first half-extent.
+void appendQuadFacing(Primitive& primitive, const glm::vec3& center, const glm::vec3& normal, const glm::vec3& tangent,
+                      float halfU, float halfV) {
+  // appendQuad faces cross(halfV, halfU); cross(cross(t, n), t) = n for orthonormal t, n.
+  appendQuad(primitive, center, halfU * tangent, halfV * glm::cross(tangent, normal));
+}
+
+struct Box {
+  glm::vec3 center, half;
+  // Distance from p to the box (0 inside).
+  float distance(const glm::vec3& p) const { return glm::length(glm::max(glm::abs(p - center) - half, glm::vec3(0.0f))); }
+};
+
+Scene makeSmallLightsScene() {
+  Scene scene;
+  scene.source = "builtin:small-lights";
+  Rng rng(/* seed = */ 0x5A11'1167ull);
+  const float w = kHallHalfWidth, h = kHallHeight;
+  const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  const float midZ = 0.5f * (kHallBack + kHallFront), halfDepth = 0.5f * (kHallFront - kHallBack);
+
+  const Material glossyFloor = makeMaterial({0.9f, 0.9f, 0.92f}, 0.2f, 1.0f);
+  const Material glossyCopper = makeMaterial({0.95f, 0.64f, 0.54f}, 0.25f, 1.0f);
+  const Material glossySilver = makeMaterial({0.95f, 0.95f, 0.95f}, 0.1f, 1.0f);
+  const Material roughWhite = makeMaterial(glm::vec3(0.8f), 0.75f, 0.0f);
+  const Material roughClay = makeMaterial({0.7f, 0.35f, 0.2f}, 0.6f, 0.0f);
+  auto addSurface = [&](const std::string& name, const Material& material, const glm::vec3& center,
+                        const glm::vec3& normal, const glm::vec3& tangent, float halfU, float halfV) {
+    Mesh mesh;
+    mesh.name = name;
+    Primitive primitive;
+    primitive.material = addMaterial(scene, material);
+    appendQuadFacing(primitive, center, normal, tangent, halfU, halfV);
+    mesh.primitives.push_back(std::move(primitive));
+    addInstance(scene, name, addMesh(scene, std::move(mesh)), glm::mat4(1.0f));
+  };
+  addSurface("floor", glossyFloor, {0, 0, midZ}, y, x, w, halfDepth);
+  addSurface("ceiling", makeMaterial(glm::vec3(0.5f), 0.9f, 0.0f), {0, h, midZ}, -y, x, w, halfDepth);
+  {
+    Mesh walls;
+    walls.name = "walls";
+    struct Wall {
+      glm::vec3 center, normal, tangent;
+      float halfU;
+      Material material;
+    };
+    const Wall list[] = {
+        {{0, h / 2, kHallBack}, z, x, w, makeMaterial(glm::vec3(0.7f), 0.8f, 0.0f)},
+        {{0, h / 2, kHallFront}, -z, x, w, makeMaterial(glm::vec3(0.7f), 0.8f, 0.0f)},
+        {{-w, h / 2, midZ}, x, z, halfDepth, makeMaterial({0.6f, 0.3f, 0.2f}, 0.7f, 0.0f)},
+        {{w, h / 2, midZ}, -x, z, halfDepth, makeMaterial({0.25f, 0.4f, 0.6f}, 0.7f, 0.0f)},
+    };
+    for (const Wall& wall : list) {
+      Primitive primitive;
+      primitive.material = addMaterial(scene, wall.material);
+      appendQuadFacing(primitive, wall.center, wall.normal, wall.tangent, wall.halfU, h / 2);
+      walls.primitives.push_back(std::move(primitive));
+    }
+    addInstance(scene, walls.name, addMesh(scene, std::move(walls)), glm::mat4(1.0f));
+  }
+
+  // Occluders: pillars 0.6 x 4 x 0.6 m at x = -6 .. 6 (six columns, the middle aisle free) in
+  // rows z = -6, -3, 0; boxes 0.7 m on a side between neighbouring pillars.
+  std::vector<Box> pillars, boxes;
+  for (int row = 0; row < 3; ++row) {
+    const float rowZ = -6.0f + 3.0f * row;
+    for (int column = 0; column < 6; ++column) pillars.push_back({{-6.0f + 2.4f * column, 2.0f, rowZ}, {0.3f, 2.0f, 0.3f}});
+    for (int column = 0; column < 5; ++column) boxes.push_back({{-4.8f + 2.4f * column, 0.35f, rowZ}, glm::vec3(0.35f)});
+  }
+  auto addOccluders = [&](const std::string& name, const std::vector<Box>& list, const Material& a, const Material& b) {
+    Mesh mesh;
+    mesh.name = name;
+    mesh.primitives.resize(2);
+    mesh.primitives[0].material = addMaterial(scene, a);
+    mesh.primitives[1].material = addMaterial(scene, b);
+    for (size_t i = 0; i < list.size(); ++i) appendBox(mesh.primitives[i % 2], list[i].center, list[i].half);
+    addInstance(scene, name, addMesh(scene, std::move(mesh)), glm::mat4(1.0f));
+  };
+  addOccluders("pillars", pillars, glossyCopper, roughWhite);
+  addOccluders("boxes", boxes, glossySilver, roughClay);
+
+  // Lights: primitive c (single-sided) and kSmallLightHues + 1 + c (double-sided) hold colour c:
+  // 0 warm white, 1 .. kSmallLightHues saturated hues.
+  Mesh lights;
+  lights.name = "small lights";
+  for (int doubleSided = 0; doubleSided < 2; ++doubleSided) {
+    for (uint32_t c = 0; c <= kSmallLightHues; ++c) {
+      const glm::vec3 colour = c == 0 ? glm::vec3(1.0f, 0.85f, 0.65f)
+                                      : hsvToRgb(static_cast<float>(c - 1) / kSmallLightHues, 0.85f, 1.0f);
+      Primitive primitive;
+      primitive.material = addMaterial(scene, makeEmitter(kSmallLightRadiance * colour, doubleSided != 0));
+      lights.primitives.push_back(std::move(primitive));
+    }
+  }
+  auto lightPrimitive = [&](bool doubleSided) -> Primitive& {
+    const uint32_t colour = rng.uniform() < kColouredFraction ? 1 + uint32_t(rng.uniform() * kSmallLightHues) % kSmallLightHues : 0;
+    return lights.primitives[colour + (doubleSided ? kSmallLightHues + 1 : 0)];
+  };
+  const float s = kSmallLightHalfSize, gap = kSmallLightGap;
+  // On the four faces of every pillar, a column facing out.
+  for (const Box& pillar : pillars) {
+    const glm::vec3 normals[4] = {x, -x, z, -z};
+    for (const glm::vec3& n : normals) {
+      const glm::vec3 faceCenter = pillar.center + n * (glm::dot(glm::abs(n), pillar.half) + gap);
+      for (uint32_t k = 0; k < kLightsPerPillarFace; ++k) {
+        const float lightY = 0.3f + 3.4f * static_cast<float>(k) / (kLightsPerPillarFace - 1);
+        appendQuadFacing(lightPrimitive(false), {faceCenter.x, lightY, faceCenter.z}, n, y, s, s);
+      }
+    }
+  }
+  // On the floor around every box, facing up: corners and edge midpoints of a square 0.15 m
+  // outside the box.
+  for (const Box& box : boxes) {
+    for (uint32_t k = 0; k < kLightsAroundBox; ++k) {
+      const float angle = glm::two_pi<float>() * static_cast<float>(k) / kLightsAroundBox;
+      glm::vec3 offset(std::cos(angle), 0.0f, std::sin(angle));
+      offset /= std::max(std::abs(offset.x), std::abs(offset.z));  // onto the square's outline
+      const glm::vec3 center = box.center + offset * (box.half.x + 0.15f);
+      appendQuadFacing(lightPrimitive(false), {center.x, gap, center.z}, y, x, s, s);
+    }
+  }
+  // Two rows along the back wall and along each side wall, facing into the hall.
+  for (int row = 0; row < 2; ++row) {
+    const float rowY = 1.0f + 2.0f * row;
+    for (uint32_t k = 0; k < kWallLightsBack; ++k) {
+      const float lightX = -7.5f + 15.0f * static_cast<float>(k) / (kWallLightsBack - 1);
+      appendQuadFacing(lightPrimitive(false), {lightX, rowY, kHallBack + gap}, z, x, s, s);
+    }
+    for (int side = 0; side < 2; ++side) {
+      const float sign = side == 0 ? -1.0f : 1.0f;
+      for (uint32_t k = 0; k < kWallLightsSide; ++k) {
+        const float lightZ = kHallBack + 0.5f + (halfDepth * 2 - 1.0f) * static_cast<float>(k) / (kWallLightsSide - 1);
+        appendQuadFacing(lightPrimitive(false), {sign * (w - gap), rowY, lightZ}, -sign * x, z, s, s);
+      }
+    }
+  }
+  // Hanging: double-sided, random orientation, within kHangingMaxGap of a pillar's surface and
+  // at least kHangingMinGap from every pillar and box.
+  for (uint32_t i = 0; i < kHangingLights; ++i) {
+    const Box& pillar = pillars[size_t(rng.uniform() * float(pillars.size())) % pillars.size()];
+    glm::vec3 center;
+    for (;;) {
+      const glm::vec3 reach = pillar.half + glm::vec3(kHangingMaxGap);
+      center = pillar.center + glm::vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * reach;
+      center.y = std::clamp(center.y, 0.2f, 4.5f);
+      const float d = pillar.distance(center);
+      if (d < kHangingMinGap || d > kHangingMaxGap) continue;
+      bool clear = true;
+      for (const std::vector<Box>* list : {&pillars, &boxes})
+        for (const Box& b : *list) clear = clear && b.distance(center) >= kHangingMinGap;
+      if (clear) break;
+    }
+    const float nz = rng.uniform(-1.0f, 1.0f), phi = rng.uniform(0.0f, glm::two_pi<float>());
+    const float r = std::sqrt(std::max(0.0f, 1.0f - nz * nz));
+    const glm::vec3 normal(r * std::cos(phi), r * std::sin(phi), nz);
+    const glm::vec3 axis = std::abs(normal.x) < 0.9f ? x : y;
+    appendQuadFacing(lightPrimitive(true), center, normal, glm::normalize(glm::cross(axis, normal)), s, s);
+  }
+  addInstance(scene, lights.name, addMesh(scene, std::move(lights)), glm::mat4(1.0f));
+
+  scene.cameras.push_back(lookAtCamera("hall", {0.0f, 1.8f, 5.0f}, {0.0f, 1.0f, -4.0f}, 60.0f));
+  return scene;
+}
+
 // ---- builtin:plane -----------------------------------------------------------------------------
 Scene makePlaneScene() {
   Scene scene;
@@ -327,7 +518,7 @@ Scene makePlaneScene() {
 
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"default", "many-lights", "plane"}; }
+std::vector<std::string> builtinSceneNames() { return {"default", "many-lights", "plane", "small-lights"}; }
 
 // builtin:default     the room described at makeDefaultScene: 1,800 emissive triangles (900
 //                     panels in 30 hues) + 120 point + 8 spot lights, a textured floor, 18
@@ -340,6 +531,10 @@ std::vector<std::string> builtinSceneNames() { return {"default", "many-lights",
 //                     (0.25, 0.5, 0.75), roughness 0.5, metallic 0; uv (0,0) at (-5,5,0), (1,1)
 //                     at (5,-5,0). Camera at (0,0,5) looking down -Z, up +Y, yfov 45 degrees,
 //                     aspect from the image. No lights: tests add the PunctualLight they need.
+// builtin:small-lights the hall described at makeSmallLightsScene: glossy metal floor, rough
+//                     dielectric walls and ceiling, 18 pillars and 15 boxes (glossy metal and
+//                     rough dielectric), 2,840 small emissive quads (5,680 triangles; 70 % warm
+//                     white, 30 % in 8 hues), each within 0.6 m of a pillar, box or wall.
 Scene makeBuiltinScene(const std::string& name, const LoadOptions& options) {
   Scene scene;
   if (name == "default") {
@@ -348,8 +543,10 @@ Scene makeBuiltinScene(const std::string& name, const LoadOptions& options) {
     scene = makeManyLightsScene(options.builtinLights ? options.builtinLights : kManyLightsDefault);
   } else if (name == "plane") {
     scene = makePlaneScene();
+  } else if (name == "small-lights") {
+    scene = makeSmallLightsScene();
   } else {
-    throw Error(fmt::format("builtin:{}: unknown built-in scene (known: default, many-lights, plane)", name));
+    throw Error(fmt::format("builtin:{}: unknown built-in scene (known: default, many-lights, plane, small-lights)", name));
   }
   if (options.sortTriangles) sortTrianglesMorton(scene);
   collectEmissiveTriangles(scene);

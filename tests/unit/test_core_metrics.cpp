@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "core/error.h"
 #include "core/metrics.h"
@@ -103,4 +104,103 @@ TEST(CoreMetrics, HeatmapLuminanceRisesSteadilyAcrossTheScale) {
   const restir::ImageF heatmap = restir::errorHeatmap(test, reference);
   for (uint32_t x = 1; x < n; ++x)
     EXPECT_GE(luminance(heatmap.at(x, 0)), luminance(heatmap.at(x - 1, 0))) << x;
+}
+
+// Worst-pixel statistics. Each pixel below has reference 0 and test value sqrt(e / 100) on all
+// three channels, so its relative squared error is exactly e (a^2 / (0 + 0.01)) up to float
+// rounding of the value.
+namespace {
+
+restir::ImageF imageWithPixelErrors(const std::vector<double>& errors, uint32_t width, restir::ImageF& reference) {
+  const uint32_t height = uint32_t(errors.size() / width);
+  restir::ImageF test(width, height);
+  reference = restir::ImageF(width, height);
+  for (size_t i = 0; i < errors.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      test.rgba[i * 4 + c] = float(std::sqrt(errors[i] * restir::kRelMseEpsilon));
+      reference.rgba[i * 4 + c] = 0.0f;
+    }
+  }
+  return test;
+}
+
+}  // namespace
+
+TEST(CoreMetrics, WorstStatisticsOfIdenticalImagesAreZero) {
+  const restir::ImageF image = constantImage(10, 10, 0.3f, 0.6f, 0.9f);
+  const restir::ImageError e = restir::compareImages(image, image);
+  EXPECT_EQ(e.worstPercentShare, 0.0);
+  EXPECT_EQ(e.pixelRelMseP99, 0.0);
+  EXPECT_EQ(e.pixelRelMseMax, 0.0);
+}
+
+TEST(CoreMetrics, UniformErrorGivesTheWorstPercentOnePercent) {
+  // 20 x 10 pixels, all with the same error: the worst ceil(200 / 100) = 2 pixels hold 2 / 200 of
+  // it, and the 99th percentile and the maximum both equal the per-pixel error, here the relMSE.
+  const restir::ImageF reference = constantImage(20, 10, 0.5f, 0.25f, 0.0f);
+  const restir::ImageF test = constantImage(20, 10, 0.6f, 0.35f, 0.1f);
+  const restir::ImageError e = restir::compareImages(test, reference);
+  EXPECT_NEAR(e.worstPercentShare, 0.01, 1e-12);
+  EXPECT_NEAR(e.pixelRelMseP99, e.relMse, 1e-12);
+  EXPECT_NEAR(e.pixelRelMseMax, e.relMse, 1e-12);
+}
+
+TEST(CoreMetrics, TwoFirefliesInTwoHundredPixelsHoldAllTheError) {
+  // 198 exact pixels and two with e = 4 and e = 9 at (3, 1) and (17, 8) of a 20 x 10 image.
+  std::vector<double> errors(200, 0.0);
+  errors[1 * 20 + 3] = 4.0;
+  errors[8 * 20 + 17] = 9.0;
+  restir::ImageF reference;
+  const restir::ImageF test = imageWithPixelErrors(errors, 20, reference);
+  const restir::ImageError e = restir::compareImages(test, reference);
+  EXPECT_NEAR(e.relMse, 13.0 / 200.0, 1e-6);
+  EXPECT_NEAR(e.worstPercentShare, 1.0, 1e-12);
+  EXPECT_NEAR(e.pixelRelMseMax, 9.0, 1e-5);
+  EXPECT_EQ(e.worstX, 17u);
+  EXPECT_EQ(e.worstY, 8u);
+  EXPECT_NEAR(e.worstTest, std::sqrt(0.09), 1e-6);
+  EXPECT_EQ(e.worstReference, 0.0);
+  // Ascending order: 198 zeros, 4, 9. Rank 0.99 x 199 = 197.01 lies between the last zero
+  // (rank 197) and 4 (rank 198): 0.01 x 4.
+  EXPECT_NEAR(e.pixelRelMseP99, 0.04, 1e-6);
+}
+
+TEST(CoreMetrics, RampOfErrorsGivesAnalyticShareAndPercentile) {
+  // e_i = i for i = 0 .. 999 (a 100 x 10 image, shuffled so order in the image does not matter):
+  // total 999 x 1000 / 2 = 499500; the worst 10 are 990 .. 999, summing to 9945; the 99th
+  // percentile's rank is 0.99 x 999 = 989.01, so it is 989.01; the maximum 999 sits where i = 999 went.
+  std::vector<double> errors(1000);
+  for (size_t i = 0; i < errors.size(); ++i) errors[(i * 617) % 1000] = double(i);  // 617 coprime with 1000
+  restir::ImageF reference;
+  const restir::ImageF test = imageWithPixelErrors(errors, 100, reference);
+  const restir::ImageError e = restir::compareImages(test, reference);
+  EXPECT_NEAR(e.relMse, 499.5, 499.5 * 1e-6);
+  EXPECT_NEAR(e.worstPercentShare, 9945.0 / 499500.0, 1e-6);
+  EXPECT_NEAR(e.pixelRelMseP99, 989.01, 989.01 * 1e-6);
+  EXPECT_NEAR(e.pixelRelMseMax, 999.0, 999.0 * 1e-6);
+  const size_t worstIndex = (999 * 617) % 1000;
+  EXPECT_EQ(e.worstX, worstIndex % 100);
+  EXPECT_EQ(e.worstY, worstIndex / 100);
+}
+
+TEST(CoreMetrics, WorstPercentRoundsThePixelCountUp) {
+  // 150 pixels: the worst ceil(1.5) = 2 pixels. Errors 1 (148 pixels), 2 and 3: share (3 + 2) / 153.
+  std::vector<double> errors(150, 1.0);
+  errors[10] = 2.0;
+  errors[100] = 3.0;
+  restir::ImageF reference;
+  const restir::ImageF test = imageWithPixelErrors(errors, 15, reference);
+  EXPECT_NEAR(restir::compareImages(test, reference).worstPercentShare, 5.0 / 153.0, 1e-6);
+}
+
+TEST(CoreMetrics, NanPixelIsTheWorstAndPoisonsTheTotals) {
+  restir::ImageF reference = constantImage(10, 10, 0.5f, 0.5f, 0.5f);
+  restir::ImageF test = reference;
+  test.at(4, 7)[1] = std::numeric_limits<float>::quiet_NaN();
+  test.at(1, 1)[0] = 2.0f;
+  const restir::ImageError e = restir::compareImages(test, reference);
+  EXPECT_TRUE(std::isnan(e.relMse));
+  EXPECT_TRUE(std::isnan(e.worstPercentShare));
+  EXPECT_EQ(e.worstX, 4u);
+  EXPECT_EQ(e.worstY, 7u);
 }
