@@ -37,6 +37,7 @@ struct RenderOptions {
   passes::IndirectSettings indirect;  // --bounces, --indirect-candidates, --rr-start, --clamp, --indirect
   uint32_t spp = 64;                  // --spp: reference mode's samples per pixel
   uint32_t seed = 0;                  // --seed
+  int freezeFrame = -1;               // --freeze-frame: render every frame as this frame (-1 = off; render only)
   passes::DenoiseSettings denoise;
 };
 

@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--device", render.device, "Vulkan device: index or name substring (see `restir devices`)");
   renderCmd->add_flag("--validate", render.validate, "Enable the Khronos validation layer; validation errors fail the run");
   renderCmd->add_option("--lights", render.lights, "builtin:many-lights: number of emissive triangles");
+  renderCmd->add_option("--freeze-frame", render.freezeFrame,
+                        "Render every frame as frame N: its --camera-path camera and animation time, a still view "
+                        "(with --accumulate: a converged reference of frame N of a moving run)")
+      ->check(CLI::Range(0, 1000000));
   renderCmd->add_flag("--jitter", render.jitter, "Jitter primary rays within each pixel (R2 sequence)");
   renderCmd->add_flag("--quiet", render.quiet, "Print errors only");
   app::addLightingOptions(renderCmd, render);

@@ -6,7 +6,6 @@
 #include <optional>
 
 #include <fmt/format.h>
-#include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
@@ -18,19 +17,43 @@
 #include "core/progress.h"
 #include "core/stats.h"
 #include "render/renderer.h"
+#include "scene/loader.h"
 #include "vk/context.h"
 
 namespace restir::app {
 
 namespace {
 
-void renderFrame(render::Renderer& renderer, const Setup& setup, uint32_t f) {
+// Frame f of the run. With --freeze-frame N every frame shows frame N (its camera; the scene
+// was frozen there by freezeAnimation), a still view whose random streams still advance with f.
+void renderFrame(render::Renderer& renderer, const Setup& setup, uint32_t f, int freezeFrame = -1) {
   render::FrameInput input;
-  input.frame = float(f);
   input.frameIndex = f;
-  input.camera = setup.cameraAt(float(f));
-  input.prevCamera = f > 0 ? setup.cameraAt(float(f) - 1.0f) : input.camera;
+  if (freezeFrame >= 0) {
+    input.frame = float(freezeFrame);
+    input.camera = setup.cameraAt(input.frame);
+    input.prevCamera = input.camera;
+  } else {
+    input.frame = float(f);
+    input.camera = setup.cameraAt(float(f));
+    input.prevCamera = f > 0 ? setup.cameraAt(float(f) - 1.0f) : input.camera;
+  }
   renderer.render(input);
+}
+
+// --freeze-frame N: every animated instance is held where it is at frame N (its transform at N
+// becomes its fixed transform, its motion is removed), so the scene has no motion and
+// --accumulate takes the running mean of a still view of frame N. Emitters are collected again
+// at their frozen place.
+void freezeAnimation(scene::Scene& scene, float frame) {
+  bool changed = false;
+  for (scene::Instance& instance : scene.instances) {
+    if (instance.motion.type == scene::InstanceMotion::Type::None) continue;
+    instance.worldFromObject = scene::instanceTransformAt(instance, frame);
+    instance.motion = scene::InstanceMotion{};
+    changed = true;
+  }
+  if (changed) scene::collectEmissiveTriangles(scene);
 }
 
 nlohmann::json directSettingsJson(const passes::DirectLightingSettings& d) {
@@ -52,20 +75,8 @@ nlohmann::json directSettingsJson(const passes::DirectLightingSettings& d) {
   };
 }
 
-// A camera as a --camera-path keyframe would give it (position, target one unit ahead, up,
-// yfov_degrees), so a script can render a still view of any frame of a path.
-nlohmann::json cameraJson(const scene::Camera& c) {
-  const glm::vec3 target = c.position + c.forward;
-  return {{"position", {c.position.x, c.position.y, c.position.z}},
-          {"forward", {c.forward.x, c.forward.y, c.forward.z}},
-          {"target", {target.x, target.y, target.z}},
-          {"up", {c.up.x, c.up.y, c.up.z}},
-          {"yfov_degrees", glm::degrees(c.yfov)}};
-}
-
-// lastFrame: the index of the frame the run ended on (its camera goes into "last_frame_camera").
 nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const vk::Context& ctx,
-                         const render::Renderer& renderer, uint32_t lastFrame) {
+                         const render::Renderer& renderer) {
   const auto& st = renderer.gpuScene().stats();
   return {
       {"scene", setup.scene.source},
@@ -100,18 +111,17 @@ nlohmann::json statsMeta(const RenderOptions& options, const Setup& setup, const
       {"reference_samples", renderer.referenceSamples()},
       {"reference_batch", renderer.referenceBatchSize()},
       {"denoise", enumName(kDenoiseModes, options.denoise.mode)},
-      {"last_frame", lastFrame},
-      {"last_frame_camera", cameraJson(setup.cameraAt(float(lastFrame)))},
+      {"freeze_frame", options.freezeFrame},
   };
 }
 
 // Reference mode: --spp samples per pixel in batches of referenceBatchSize() (one submit each),
 // with a progress bar on a terminal. The image is that of frame --frames - 1, the frame realtime
-// mode writes: its camera on the --camera-path and its animation time (instance motion), so a
-// reference for frame N of a moving camera is `--mode reference --frames N+1`.
+// mode writes (or of --freeze-frame): its camera on the --camera-path and its animation time
+// (instance motion), so a reference for frame N of a moving run is `--mode reference --frames N+1`.
 void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, const RenderOptions& options) {
   render::FrameInput input;
-  input.frame = float(options.frames - 1);
+  input.frame = float(options.freezeFrame >= 0 ? uint32_t(options.freezeFrame) : options.frames - 1);
   input.camera = setup.cameraAt(input.frame);
   input.prevCamera = input.camera;
   std::optional<ProgressBar> progress;
@@ -147,6 +157,7 @@ int runRender(const RenderOptions& options) {
     throw Error(fmt::format("--out {}: the file must end in .png or .exr", options.out), 2);
   }
   Setup setup = loadSetup(options);
+  if (options.freezeFrame >= 0) freezeAnimation(setup.scene, float(options.freezeFrame));
   vk::Context ctx(contextOptions(options));
   log::info("device: {} ({})", ctx.deviceInfo().name, ctx.deviceInfo().driver);
   render::Renderer renderer(ctx, setup.scene, rendererSettings(options));
@@ -158,7 +169,7 @@ int runRender(const RenderOptions& options) {
   if (options.renderMode == render::RenderMode::Reference) {
     renderReferenceSamples(renderer, setup, options);
   } else {
-    for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, f);
+    for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, f, options.freezeFrame);
   }
 
   ImageF raw = renderer.readback(aov);
@@ -174,7 +185,7 @@ int runRender(const RenderOptions& options) {
   }
   log::info("wrote {} ({}x{}, {} frame(s))", options.out, options.width, options.height, options.frames);
   if (!options.stats.empty()) {
-    writeStatsJson(options.stats, statsMeta(options, setup, ctx, renderer, options.frames - 1), renderer.timings());
+    writeStatsJson(options.stats, statsMeta(options, setup, ctx, renderer), renderer.timings());
   }
   checkValidation(ctx);
   return 0;
@@ -190,7 +201,7 @@ int runBench(const BenchOptions& options) {
   for (uint32_t f = 0; f < options.warmup; ++f) renderFrame(renderer, setup, f);
   renderer.clearTimings();
   for (uint32_t f = 0; f < ro.frames; ++f) renderFrame(renderer, setup, options.warmup + f);
-  nlohmann::json meta = statsMeta(ro, setup, ctx, renderer, options.warmup + ro.frames - 1);
+  nlohmann::json meta = statsMeta(ro, setup, ctx, renderer);
   meta["warmup_frames"] = options.warmup;
   writeStatsJson(options.json, meta, renderer.timings());
   if (ro.quiet) {
