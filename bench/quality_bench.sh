@@ -17,7 +17,8 @@
 #     --lavapipe          preset for CPU Vulkan: 320x180, 32 warm-up frames, moving frame 31,
 #                         256-frame / 256-spp references, each run under nice
 #     --scenes LIST       comma-separated subset of ml10k ml1m default mlroom small (default all)
-#     --estimators LIST   comma-separated subset (default all; names below)
+#     --estimators LIST   comma-separated subset (default all): uniform, power, ris,
+#                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased}
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)
 #     --moving-frame N    moving camera: the frame of --camera-path orbit measured (default 63)
 #     --ref-frames R      accumulated-RIS references: frames (default 1024)
@@ -26,8 +27,14 @@
 #                         ris,restir-temporal-biased,restir-spatiotemporal-biased)
 #     --reference K       ris (accumulated RIS, default) or path (the path tracer)
 #     --nice N            run every render at this niceness (default 0; --lavapipe: 10)
+#     --pack              put the heat maps into OUT/heatmaps.tar (the device tool returns at
+#                         most 8 files: then OUT holds 6)
 #   env: SHARED (default ../shared; RESTIR_SHARED_DIR if set): the folder holding scenes/;
 #        scenes whose files are absent are skipped with a message.
+#
+# Every estimator runs with --indirect off (direct lighting only) at pixel centres (no --jitter)
+# and its other settings at their defaults. On the device machine a command may run 10 minutes:
+# run a few scenes per call (--scenes) with --work outside $OUT and --pack.
 #
 # References. By default an accumulated RIS reference (`--direct ris --accumulate --frames R`
 # with `--freeze-frame F`: every frame shows frame F, its camera and animation time, so the
@@ -55,6 +62,7 @@ HEATMAPS=ris,restir-temporal-biased,restir-spatiotemporal-biased
 NICE=0
 LAVAPIPE=0
 REFERENCE=ris
+PACK=0
 SHARED=${SHARED:-${RESTIR_SHARED_DIR:-../shared}}
 
 die() { echo "quality_bench: $*" >&2; exit 2; }
@@ -74,6 +82,7 @@ while [ $# -gt 0 ]; do
     --heatmaps) HEATMAPS=$2; shift 2 ;;
     --nice) NICE=$2; shift 2 ;;
     --reference) REFERENCE=$2; shift 2 ;;
+    --pack) PACK=1; shift ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
@@ -204,4 +213,7 @@ for entry in "${ALL_SCENES[@]}"; do
   done
 done
 
+if [ "$PACK" = 1 ] && [ -d "$OUT/heatmaps" ]; then
+  tar -cf "$OUT/heatmaps.tar" -C "$OUT" heatmaps && rm -r "$OUT/heatmaps"
+fi
 python3 "$(dirname "$0")/../tools/quality_table.py" "$WORK" "$OUT"
