@@ -1,8 +1,8 @@
 // Lights on the GPU: one record type for emissive triangles and KHR_lights_punctual point,
 // spot and directional lights and a constant environment, with the code that places a sample
-// on a light and evaluates what it delivers to a surface point. Densities follow
-// ../RESTIR_MATH.md: area measure on triangles, solid angle on the environment (its "area" is
-// the unit sphere of directions); punctual lights are deltas (the sample is the light itself).
+// on a light and evaluates what it delivers to a surface point. Densities (docs/restir.md, the
+// estimator's invariants): area measure on triangles, solid angle on the environment (its
+// "area" is the unit sphere of directions); punctual lights are deltas (the sample is the light).
 #ifndef RESTIR_LIGHTS_H
 #define RESTIR_LIGHTS_H
 #include "sampling.h"
@@ -87,8 +87,8 @@ RT_FN float rangeWindow(float range, float d) {
 }
 
 // What the light sample delivers to surface point x, such that the reflected radiance is
-// BRDF(wo, wi) x |n . wi| x lightIncident (the integrand of ../RESTIR_MATH.md without V and
-// the BRDF cosine):
+// BRDF(wo, wi) x |n . wi| x lightIncident (the integrand f = BRDF Le G V without V and the
+// receiver's cosine):
 //   triangle:    Le cos(theta_y) / d^2  (area measure; 0 from the back of single-sided ones)
 //   point/spot:  I / d^2 (x cone x range window)
 //   directional: E

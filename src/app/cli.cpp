@@ -107,10 +107,14 @@ CommandLine::CommandLine(bool viewer) : app(kDescription, "restir") {
                      : "Interactive viewer (not in this build: use restir)");
   addSettingsOptions(viewCommand, view);
   devicesCommand = app.add_subcommand("devices", "List Vulkan devices and whether each can run restir");
-  compareCommand = app.add_subcommand("compare", "Compare two EXR images: relMSE (epsilon 0.01), RMSE, PSNR");
+  compareCommand = app.add_subcommand(
+      "compare", "Compare two EXR images: relMSE (epsilon 0.01), RMSE, PSNR, what the worst pixels hold");
   compareCommand->add_option("test", compareTest, "Image to measure (.exr)")->required();
   compareCommand->add_option("reference", compareReference, "Reference image (.exr)")->required();
   compareCommand->add_option("--heatmap", compareHeatmap, "Write a per-pixel relative-error heat map (PNG)");
+  compareCommand->add_option("--json", compareJson,
+                             "Write the numbers as JSON (rel_mse, rmse, psnr_db, means, worst_1pct_share, "
+                             "pixel_rel_mse_p99, pixel_rel_mse_max, worst_pixel)");
 }
 
 }  // namespace restir::app

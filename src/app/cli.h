@@ -18,7 +18,7 @@ struct CommandLine {
   RenderCommandOptions render;
   BenchCommandOptions bench;
   ViewCommandOptions view;
-  std::string compareTest, compareReference, compareHeatmap;
+  std::string compareTest, compareReference, compareHeatmap, compareJson;
   CLI::App* renderCommand = nullptr;
   CLI::App* benchCommand = nullptr;
   CLI::App* viewCommand = nullptr;

@@ -89,6 +89,7 @@ struct RenderCommandOptions {
   uint32_t spp = 64;
   std::string out = "out/render.png";
   std::string stats;  // JSON path, empty = none
+  int32_t freezeFrame = -1;  // render every frame as this frame of the camera path and animation (-1 = off)
   bool printSettings = false;
 
   RenderCommandOptions() {
@@ -104,6 +105,11 @@ struct RenderCommandOptions {
     v(spp, {"spp", "Reference mode: samples per pixel", {}, Apply::Launch}, settings::Range<uint32_t>{1, 1u << 24});
     v(out, {"out", "Output file: .png (tone-mapped sRGB) or .exr (linear float)", {}, Apply::Launch});
     v(stats, {"stats", "Write per-pass GPU times and the settings (JSON) to this file", {}, Apply::Launch});
+    v(freezeFrame, {"freeze-frame", "Render every frame as frame N: its --camera-path camera and animation time, a "
+                                    "still view (with --accumulate: a converged reference of frame N of a moving "
+                                    "run); -1 = off",
+                    {}, Apply::Launch},
+      settings::Range<int32_t>{-1, 1000000});
     v(printSettings, {"print-settings", "Print every setting of the frame as command-line flags and exit", {},
                       Apply::Launch});
     run.visit(v);

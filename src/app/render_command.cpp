@@ -18,19 +18,43 @@
 #include "core/safe_file.h"
 #include "core/stats.h"
 #include "frame/renderer.h"
+#include "scene/loader.h"
 #include "vk/context.h"
 
 namespace restir::app {
 
 namespace {
 
-void renderFrame(render::Renderer& renderer, const Setup& setup, uint32_t f) {
+// Frame f of the run. With --freeze-frame N every frame shows frame N (its camera; the scene
+// was frozen there by freezeAnimation), a still view whose random streams still advance with f.
+void renderFrame(render::Renderer& renderer, const Setup& setup, uint32_t f, int freezeFrame = -1) {
   render::FrameInput input;
-  input.frame = float(f);
   input.frameIndex = f;
-  input.camera = setup.cameraAt(float(f));
-  input.prevCamera = f > 0 ? setup.cameraAt(float(f) - 1.0f) : input.camera;
+  if (freezeFrame >= 0) {
+    input.frame = float(freezeFrame);
+    input.camera = setup.cameraAt(input.frame);
+    input.prevCamera = input.camera;
+  } else {
+    input.frame = float(f);
+    input.camera = setup.cameraAt(float(f));
+    input.prevCamera = f > 0 ? setup.cameraAt(float(f) - 1.0f) : input.camera;
+  }
   renderer.render(input);
+}
+
+// --freeze-frame N: every animated instance is held where it is at frame N (its transform at N
+// becomes its fixed transform, its motion is removed), so the scene has no motion and
+// --accumulate takes the running mean of a still view of frame N. Emitters are collected again
+// at their frozen place.
+void freezeAnimation(scene::Scene& scene, float frame) {
+  bool changed = false;
+  for (scene::Instance& instance : scene.instances) {
+    if (instance.motion.type == scene::InstanceMotion::Type::None) continue;
+    instance.worldFromObject = scene::instanceTransformAt(instance, frame);
+    instance.motion = scene::InstanceMotion{};
+    changed = true;
+  }
+  if (changed) scene::collectEmissiveTriangles(scene);
 }
 
 // GPU memory by category now and at its peak (vk/memory.h), and the frame resources: everything
@@ -77,10 +101,13 @@ nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setu
 }
 
 // Reference mode: --spp samples per pixel in batches of referenceBatchSize() (one submit each),
-// with a progress bar on a terminal.
+// with a progress bar on a terminal. The image is that of frame --frames - 1, the frame realtime
+// mode writes (or of --freeze-frame): its camera on the --camera-path and its animation time
+// (instance motion), so a reference for frame N of a moving run is `--mode reference --frames N+1`.
 void renderReferenceSamples(render::Renderer& renderer, const Setup& setup, const RenderCommandOptions& options) {
   render::FrameInput input;
-  input.camera = setup.cameraAt(0.0f);
+  input.frame = float(options.freezeFrame >= 0 ? uint32_t(options.freezeFrame) : options.frames - 1);
+  input.camera = setup.cameraAt(input.frame);
   input.prevCamera = input.camera;
   std::optional<ProgressBar> progress;
   if (!options.run.quiet) progress.emplace("reference", options.spp);
@@ -141,6 +168,7 @@ int runRender(const RenderCommandOptions& options) {
   checkWritable(options.out);
   if (!options.stats.empty()) checkWritable(options.stats);
   Setup setup = loadSetup(options.frame.scene);
+  if (options.freezeFrame >= 0) freezeAnimation(setup.scene, float(options.freezeFrame));
   vk::Context ctx(contextOptions(options.run));
   log::info("device: {} ({})", ctx.deviceInfo().name, ctx.deviceInfo().driver);
   render::Renderer renderer(ctx, setup.scene, options.frame.renderer);
@@ -152,7 +180,7 @@ int runRender(const RenderCommandOptions& options) {
   if (options.frame.renderer.mode == render::RenderMode::Reference) {
     renderReferenceSamples(renderer, setup, options);
   } else {
-    for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, f);
+    for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, f, options.freezeFrame);
   }
 
   ImageF raw = renderer.readback(aov);
@@ -227,8 +255,10 @@ int runDevices() {
   return any ? 0 : 1;
 }
 
-int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap) {
+int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap,
+               const std::string& json) {
   if (!heatmap.empty()) checkWritable(heatmap);
+  if (!json.empty()) checkWritable(json);
   ImageF a = readExr(test);
   ImageF b = readExr(reference);
   // NaN or infinite pixels make every metric meaningless (a NaN reference gave PSNR inf).
@@ -238,13 +268,40 @@ int runCompare(const std::string& test, const std::string& reference, const std:
     throw Error(fmt::format("{}: size {}x{} differs from {} ({}x{})", test, a.width, a.height, reference, b.width,
                             b.height));
   }
-  ImageError e = compareImages(a, b);
+  const ImageError e = compareImages(a, b);
   std::printf("relMSE: %.6g\nRMSE: %.6g\nPSNR: %.4f\nmean: %.6g %.6g\n", e.relMse, e.rmse, e.psnr, e.meanA, e.meanB);
+  std::printf("worst 1%% share: %.4f\npixel relMSE p99: %.6g\npixel relMSE max: %.6g at (%u, %u), test %.6g, reference %.6g\n",
+              e.worstPercentShare, e.pixelRelMseP99, e.pixelRelMseMax, e.worstX, e.worstY, e.worstTest,
+              e.worstReference);
   if (!heatmap.empty()) {
     PngOptions png;
     png.toneMap = ToneMap::None;
     png.srgbEncode = false;
     writePng(heatmap, errorHeatmap(a, b), png);
+  }
+  if (!json.empty()) {
+    // Non-finite numbers (PSNR of identical images, NaN pixels) are written as null.
+    const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    const nlohmann::json out = {
+        {"test", test},
+        {"reference", reference},
+        {"width", a.width},
+        {"height", a.height},
+        {"epsilon", kRelMseEpsilon},
+        {"rel_mse", number(e.relMse)},
+        {"rmse", number(e.rmse)},
+        {"psnr_db", number(e.psnr)},
+        {"mean_test", number(e.meanA)},
+        {"mean_reference", number(e.meanB)},
+        {"mean_ratio", number(e.meanB != 0.0 ? e.meanA / e.meanB : std::nan(""))},
+        {"worst_1pct_share", number(e.worstPercentShare)},
+        {"pixel_rel_mse_p99", number(e.pixelRelMseP99)},
+        {"pixel_rel_mse_max", number(e.pixelRelMseMax)},
+        {"worst_pixel",
+         {{"x", e.worstX}, {"y", e.worstY}, {"test", number(e.worstTest)}, {"reference", number(e.worstReference)}}},
+    };
+    const std::string text = out.dump(2) + "\n";
+    writeFileAtomic(json, text.data(), text.size());
   }
   return 0;
 }

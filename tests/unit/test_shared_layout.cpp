@@ -176,7 +176,7 @@ TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
   EXPECT_LE(sizeof(T), size_t(kMaxPushConstantBytes)) << #T
 
 TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
-  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, misLightBoost, 21);
+  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, neighborConfidence, 27);
   RESTIR_EXPECT_PUSH_CONSTANTS(PathTracingConstants, directMisBoost, 14);
   RESTIR_EXPECT_PUSH_CONSTANTS(CompositeConstants, pad1, 8);
   RESTIR_EXPECT_PUSH_CONSTANTS(BilateralConstants, pad2, 8);
