@@ -14,6 +14,9 @@ enum class Aov {
   Indirect,    // indirect lighting of the last frame (paths of 2+ reflections; not accumulated)
   Variance,    // SVGF's luminance variance (demodulated, before the a-trous levels); black without SVGF
   Denoised,    // the denoiser's output lighting (no emission); the raw lighting with --denoise none
+  GiReservoirM,       // ReSTIR GI: the final GI reservoir's confidence M (black unless --indirect restir-gi ran)
+  GiReservoirW,       // ReSTIR GI: the final GI reservoir's contribution weight W (solid angle)
+  GiSampleDistance,   // ReSTIR GI: reconnection length |x_s - x_v| of the final sample (world units; 0 = none)
 };
 
 inline constexpr settings::Choice<Aov> kAovChoices[] = {
@@ -23,6 +26,8 @@ inline constexpr settings::Choice<Aov> kAovChoices[] = {
     {"emission", Aov::Emission},   {"direct", Aov::Direct},           {"shadowed", Aov::Shadowed},
     {"reservoir-m", Aov::ReservoirM}, {"reservoir-w", Aov::ReservoirW}, {"indirect", Aov::Indirect},
     {"variance", Aov::Variance},   {"denoised", Aov::Denoised},
+    {"gi-reservoir-m", Aov::GiReservoirM}, {"gi-reservoir-w", Aov::GiReservoirW},
+    {"gi-sample-distance", Aov::GiSampleDistance},
 };
 
 // AOVs that hold radiance (colour, emission, direct, indirect, denoised): PNGs and the viewer

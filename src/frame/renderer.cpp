@@ -119,12 +119,13 @@ Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const Rend
       m_gbufferPass(m_resources),
       m_direct(m_resources),
       m_indirect(m_resources),
+      m_restirGi(m_resources),
       m_bilateral(m_resources),
       m_svgf(m_resources),
       m_composite(m_resources),
       m_reference(m_resources) {
   // The frames, in recording order.
-  m_realtimeFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_direct, &m_indirect, &m_bilateral, &m_svgf, &m_composite};
+  m_realtimeFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_direct, &m_indirect, &m_restirGi, &m_bilateral, &m_svgf, &m_composite};
   m_referenceFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_reference};
   checkFrameOrder(frameGraph(false));
   checkFrameOrder(frameGraph(true));
@@ -295,6 +296,17 @@ ImageF Renderer::readback(Aov aov) const {
     }
     return raw;
   }
+  if (aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance) {
+    // The GI pass's debug image (x M, y W, z distance), black until the pass first ran.
+    ImageF raw = m_restirGi.allocated() ? readbackImage(m_restirGi.debugImage()) : ImageF(m_settings.width, m_settings.height);
+    const size_t channel = aov == Aov::GiReservoirM ? 0 : aov == Aov::GiReservoirW ? 1 : 2;
+    for (size_t p = 0; p < size_t(raw.width) * raw.height; ++p) {
+      const float v = raw.rgba[p * 4 + channel];
+      raw.rgba[p * 4 + 0] = raw.rgba[p * 4 + 1] = raw.rgba[p * 4 + 2] = v;
+      raw.rgba[p * 4 + 3] = 1.0f;
+    }
+    return raw;
+  }
   if (targetOf(aov) == GBufferTarget::Count) {
     ImageF raw = readbackImage(aov == Aov::Direct     ? m_images.direct()
                                : aov == Aov::Indirect ? m_images.indirect()
@@ -360,6 +372,9 @@ ImageF displayAov(Aov aov, const ImageF& raw) {
     case Aov::Depth:
     case Aov::ReservoirM:
     case Aov::ReservoirW:
+    case Aov::GiReservoirM:
+    case Aov::GiReservoirW:
+    case Aov::GiSampleDistance:
     case Aov::Variance: {  // normalised by the image's maximum
       float maxDepth = 0.0f;
       for (size_t p = 0; p < n; ++p) maxDepth = std::max(maxDepth, raw.rgba[p * 4]);

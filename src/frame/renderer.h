@@ -19,6 +19,7 @@
 #include "passes/indirect/indirect_pass.h"
 #include "passes/reference/reference_pass.h"
 #include "passes/restir/direct_lighting_pass.h"
+#include "passes/restir_gi/restir_gi_pass.h"
 #include "render/gbuffer.h"
 #include "render/gpu_scene.h"
 #include "render/gpu_timer.h"
@@ -112,6 +113,7 @@ class Renderer {
   passes::GBufferPass m_gbufferPass;
   passes::DirectLightingPass m_direct;
   passes::IndirectPass m_indirect;
+  passes::RestirGiPass m_restirGi;
   passes::BilateralPass m_bilateral;
   passes::SvgfPass m_svgf;
   passes::CompositePass m_composite;

@@ -8,6 +8,7 @@
 #include "passes/denoise/denoise_settings.h"
 #include "passes/indirect/indirect_settings.h"
 #include "passes/restir/direct_lighting_settings.h"
+#include "passes/restir_gi/restir_gi_settings.h"
 
 namespace restir::render {
 
@@ -29,6 +30,7 @@ struct RendererSettings {
   uint32_t seed = 0;  // hashed into the path tracers' random streams
   passes::DirectLightingSettings direct;
   passes::IndirectSettings indirect;  // paths of 2 .. indirect.bounces reflections (also the reference's bounces)
+  passes::RestirGiSettings restirGi;  // reuse of those paths' first bounce while indirect.mode is restir-gi
   passes::DenoiseSettings denoise;    // filter of the lighting image before composite
 
   bool operator==(const RendererSettings&) const = default;
@@ -52,6 +54,7 @@ struct RendererSettings {
       Range<uint32_t>{0, UINT32_MAX});
     v.group("direct", "Direct lighting (ReSTIR)", direct);
     v.group("indirect", "Indirect lighting", indirect);
+    v.group("restir-gi", "Indirect lighting (ReSTIR GI)", restirGi);
     v.group("denoise", "Denoise", denoise);
   }
 };

@@ -137,7 +137,7 @@ TEST_F(Accumulation, NoGhostBehindMovingQuad) {
   const uint32_t w = 64, h = 48, frames = 9;
   render::RendererSettings settings = accumulationSettings(w, h, true, 0.9f);
   settings.jitter = false;
-  settings.indirect.enabled = false;
+  settings.indirect.mode = passes::IndirectMode::Off;
   render::Renderer r(gpuContext(), m.t.scene, settings);
   std::vector<ImageF> coverage;
   for (uint32_t f = 0; f < frames; ++f) {

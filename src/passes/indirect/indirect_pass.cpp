@@ -32,12 +32,12 @@ IndirectPass::IndirectPass(const render::PassResources& resources) : m_resources
 IndirectPass::~IndirectPass() = default;
 
 bool IndirectPass::enabled(const render::RendererSettings& settings) const {
-  return settings.direct.mode != DirectMode::Preview;
+  return settings.direct.mode != DirectMode::Preview && settings.indirect.mode != IndirectMode::RestirGi;
 }
 
 void IndirectPass::record(render::FrameContext& frame) {
   const IndirectSettings& settings = frame.settings.indirect;
-  if (!settings.active()) {
+  if (!settings.pathActive()) {
     if (!m_cleared) {
       const VkClearColorValue black{{0.0f, 0.0f, 0.0f, 1.0f}};
       const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};

@@ -30,6 +30,8 @@ class IndirectPass : public render::Pass {
   // With FrameContext::directMis on, the first bounce also adds the BRDF half of the direct
   // lighting to the lighting and direct images.
   void record(render::FrameContext& frame) override;
+  // While ReSTIR GI runs instead, the indirect image is its: clear it again when this pass returns.
+  void skipped() override { m_cleared = false; }
 
  private:
   render::PassResources m_resources;

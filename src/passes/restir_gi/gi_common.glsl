@@ -1,0 +1,92 @@
+// GLSL-only glue of the GI reuse and shading stages (gi_temporal.rgen, gi_spatial.rgen,
+// gi_shade.rgen): push constants, the receivers of this and last frame's G-buffer, the reuse
+// tests and visibility rays. The maths is in shared/restir_gi.h and shared/resampling.h.
+#ifndef RESTIR_GI_COMMON_GLSL
+#define RESTIR_GI_COMMON_GLSL
+
+#extension GL_EXT_ray_tracing : require
+#include "shared/resampling.h"
+#include "shared/rng.h"
+#include "shared/shadow_ray.h"
+#include "shared/camera.h"
+#include "glsl/scene_access.glsl"
+#include "passes/restir_gi/gi_bindings.glsl"
+
+layout(push_constant, scalar) uniform GiPushBlock { RestirGiConstants pc; };
+
+layout(location = kPayloadShadow) rayPayloadEXT uint shadowVisible;
+
+// ---- Receivers ----------------------------------------------------------------------------------
+
+struct GiSurface {
+  GiReceiver r;
+  float depth;  // linear depth along its frame's camera (0 = no surface)
+};
+
+GiSurface makeGiSurface(vec4 pos, vec4 nrm, vec4 geo, vec4 alb, vec3 cameraPos) {
+  GiSurface s;
+  s.r.position = pos.xyz;
+  s.depth = pos.w;
+  s.r.geoNormal = geo.xyz;
+  s.r.viewDir = normalize(cameraPos - pos.xyz);
+  s.r.shading.normal = nrm.xyz;
+  s.r.shading.roughness = nrm.w;
+  s.r.shading.metalness = geo.w;
+  s.r.shading.baseColor = alb.xyz;
+  return s;
+}
+
+GiSurface loadGiSurface(ivec2 p) {
+  return makeGiSurface(imageLoad(uPosition, p), imageLoad(uNormal, p), imageLoad(uGeoNormal, p), imageLoad(uAlbedo, p),
+                       uFrame.camera.position);
+}
+
+GiSurface loadPrevGiSurface(ivec2 p) {
+  return makeGiSurface(imageLoad(uPrevPosition, p), imageLoad(uPrevNormal, p), imageLoad(uPrevGeoNormal, p),
+                       imageLoad(uPrevAlbedo, p), uFrame.prevCamera.position);
+}
+
+bool giSurfaceValid(GiSurface s) { return s.depth > 0.0; }
+
+// The reuse heuristic: b's depth within depthThreshold (relative) of expectedDepth and its
+// shading normal within the angle of a's.
+bool giSimilarSurface(GiSurface a, float expectedDepth, GiSurface b) {
+  if (!giSurfaceValid(b)) return false;
+  if (abs(b.depth - expectedDepth) > pc.depthThreshold * expectedDepth) return false;
+  return dot(a.r.shading.normal, b.r.shading.normal) >= pc.normalThresholdCos;
+}
+
+// Whether a receiver takes part in reuse: with the specular lobe on, surfaces smoother than
+// minReuseRoughness keep their own sample (their lobe is too narrow for a neighbour's x_s to
+// land in it; the pixel's estimate is then the path tracer's).
+bool giReuses(GiSurface s) {
+  return (pc.lobes & kLobeSpecular) == 0u || s.r.shading.roughness >= pc.minReuseRoughness;
+}
+
+// Whether the sample of r may be shifted between receivers at a and b (both ways).
+bool giShiftAllowed(vec3 a, vec3 b, GiReservoir r) {
+  return giReservoirHasSample(r) &&
+         giShiftValid(a, b, r.position, r.normal, pc.minDistance, pc.minCosine, pc.maxJacobian);
+}
+
+// 1 if nothing blocks the segment from receiver q to the sample point (shared/shadow_ray.h:
+// both ends kept off their surfaces); alpha-masked geometry is tested by the any-hit shader.
+bool giVisible(GiReceiver q, vec3 samplePosition) {
+  vec3 d = samplePosition - q.position;
+  float dist = length(d);
+  if (!(dist > 0.0)) return false;
+  ShadowRay ray = shadowRayTo(q.position, q.geoNormal, d / dist, dist);
+  shadowVisible = 0u;
+  traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0, 0,
+              ray.origin, 0.0, ray.direction, ray.tMax, kPayloadShadow);
+  return shadowVisible != 0u;
+}
+
+// pHat_q(y) in solid angle, times V_q(y) in unbiased mode (whose targets include visibility).
+float giTargetReuse(GiReceiver q, GiReservoir r) {
+  float t = giTarget(q, r, pc.lobes);
+  if (t > 0.0 && pc.biasMode == kGiUnbiased && !giVisible(q, r.position)) return 0.0;
+  return t;
+}
+
+#endif

@@ -1,0 +1,60 @@
+// ReSTIR GI interface shared by restir_gi_pass.cpp and its shaders: the pass's bindings, the GI
+// reservoir slices, the random-stream names and the push constants of the reuse and shading
+// stages (initial sampling reads the path tracer's PathTracingConstants, indirect_io.h).
+#ifndef RESTIR_RESTIR_GI_IO_H
+#define RESTIR_RESTIR_GI_IO_H
+#include "shared/bindings.h"
+#include "shared/restir_gi.h"
+
+RT_BEGIN_NAMESPACE
+
+// Set kSetPass.
+RT_CONST uint kGiBindingReservoirs = 0u;  // PackedGiReservoir[kGiReservoirSlices * pixelCount]
+RT_CONST uint kGiBindingLighting = 1u;    // rgba32f: the frame's lighting image (+= the 1-reflection MIS half, += indirect)
+RT_CONST uint kGiBindingIndirect = 2u;    // rgba32f: AOV "indirect" (paths of 2+ reflections of this frame)
+RT_CONST uint kGiBindingDirect = 3u;      // rgba32f: AOV "direct" (+= the BRDF-sampled 1-reflection paths)
+RT_CONST uint kGiBindingDebug = 4u;       // rgba32f: x final M, y final W, z |x_s - x_r| of the final sample, w 1 if valid
+
+// Reservoir slices (each pixelCount long).
+RT_CONST uint kGiSliceInitial = 0u;    // gi-initial's one-candidate reservoirs
+RT_CONST uint kGiSliceTemporal0 = 1u;  // temporal output, next frame's history; ping-pong with kGiSliceTemporal1
+RT_CONST uint kGiSliceTemporal1 = 2u;
+RT_CONST uint kGiSliceSpatial = 3u;    // spatial output
+RT_CONST uint kGiReservoirSlices = 4u;
+
+// Random-stream names of the stages (rngInit's `pass` argument, hashed with --seed; distinct
+// from shared/rng.h's kSeed* so no two stages of a frame share a stream).
+RT_CONST uint kSeedGiInitial = 0x6172u;
+RT_CONST uint kSeedGiTemporal = 0x6173u;
+RT_CONST uint kSeedGiSpatial = 0x6174u;
+
+// Bias mode of reservoir combination.
+RT_CONST uint kGiBiased = 0u;    // 1/M weights, targets without visibility (the shading ray tests it)
+RT_CONST uint kGiUnbiased = 1u;  // balance heuristic (temporal), pairwise MIS (spatial), targets with visibility
+
+RT_CONST uint kGiMaxSpatialNeighbors = 16u;
+
+// Push constants of gi-temporal, gi-spatial and gi-shade (<= 128 bytes).
+struct RestirGiConstants {
+  uint lobes;                // kLobe* of brdf.h in target and shading
+  uint biasMode;             // kGiBiased / kGiUnbiased
+  uint frameIndex;           // seeds the random streams
+  uint passSeed;             // pcgHash(--seed + kSeedGi*)
+  uint inputSlice;           // reservoir slice this stage reads
+  uint outputSlice;          // reservoir slice this stage writes
+  uint historySlice;         // temporal: last frame's output
+  uint historyValid;         // temporal: 0 on the first frame, after a reset or a cut
+  float temporalCap;         // history M <= temporalCap x current M
+  float depthThreshold;      // reuse only when |d - d'| <= depthThreshold x d (relative linear depth)
+  float normalThresholdCos;  // ... and dot(n, n') >= this
+  uint spatialNeighbors;     // k, <= kGiMaxSpatialNeighbors
+  float spatialRadius;       // pixels
+  float minDistance;         // shortest reconnection accepted by a shift, world units
+  float minCosine;           // smallest cos phi at x_s accepted by a shift (grazing reconnections)
+  float maxJacobian;         // shifts with |J| outside [1 / this, this] are rejected
+  float minReuseRoughness;   // receivers smoother than this (perceptual roughness, with the specular lobe on) keep
+                             // their own sample: the path tracer's estimate
+};
+
+RT_END_NAMESPACE
+#endif

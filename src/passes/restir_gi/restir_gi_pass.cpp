@@ -1,0 +1,171 @@
+// ReSTIR GI: resources made on first use, pipelines, and the per-frame stage sequence.
+#include "passes/restir_gi/restir_gi_pass.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "frame/renderer_settings.h"
+#include "passes/indirect/path_tracing_pipeline.h"
+#include "shared/brdf.h"
+#include "shared/rng.h"
+
+namespace restir::passes {
+namespace {
+
+const uint32_t kInitial[] =
+#include "gi_initial_rgen.inc"
+    ;
+const uint32_t kTemporal[] =
+#include "gi_temporal_rgen.inc"
+    ;
+const uint32_t kSpatial[] =
+#include "gi_spatial_rgen.inc"
+    ;
+const uint32_t kShade[] =
+#include "gi_shade_rgen.inc"
+    ;
+const uint32_t kShadowMiss[] =
+#include "shadow_rmiss.inc"
+    ;
+const uint32_t kAlphaMask[] =
+#include "alpha_mask_rahit.inc"
+    ;
+
+}  // namespace
+
+RestirGiPass::RestirGiPass(const render::PassResources& resources) : m_resources(resources) {
+  const auto bounds = resources.scene.scene().bounds();
+  m_sceneDiagonal = bounds.valid() ? glm::length(bounds.extent()) : 1.0f;
+}
+
+RestirGiPass::~RestirGiPass() = default;
+
+bool RestirGiPass::enabled(const render::RendererSettings& settings) const {
+  return settings.direct.mode != DirectMode::Preview && settings.indirect.restirGiActive();
+}
+
+void RestirGiPass::allocate(VkCommandBuffer cmd) {
+  const vk::Context& ctx = m_resources.ctx;
+  const VkDeviceSize pixels = VkDeviceSize(m_resources.width()) * m_resources.height();
+  m_reservoirs = vk::Buffer(ctx, pixels * shared::kGiReservoirSlices * sizeof(shared::PackedGiReservoir),
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "gi reservoirs");
+  m_debug = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT,
+                      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "gi debug");
+  vk::transitionImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+
+  const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR;
+  m_set = vk::DescriptorSet(ctx,
+                            {
+                                {shared::kGiBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
+                                {shared::kGiBindingLighting, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
+                                {shared::kGiBindingIndirect, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
+                                {shared::kGiBindingDirect, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
+                                {shared::kGiBindingDebug, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
+                            },
+                            0, "restir gi");
+  m_set.writeBuffer(shared::kGiBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_reservoirs.handle());
+  m_set.writeStorageImage(shared::kGiBindingLighting, m_resources.images.lighting().view());
+  m_set.writeStorageImage(shared::kGiBindingIndirect, m_resources.images.indirect().view());
+  m_set.writeStorageImage(shared::kGiBindingDirect, m_resources.images.direct().view());
+  m_set.writeStorageImage(shared::kGiBindingDebug, m_debug.view());
+
+  // Initial sampling traces paths: the path tracer's pipeline (bounce and shadow misses, the
+  // G-buffer's hit group). Reuse and shading trace visibility rays only.
+  m_initial = makePathTracingPipeline(m_resources, vk::spirv(kInitial), m_set.layout(), "gi initial");
+  auto visibilityPipeline = [&](vk::SpirvCode raygen, const char* name) {
+    vk::RayTracingPipelineDesc desc;
+    desc.name = name;
+    desc.raygen = raygen;
+    desc.misses = {vk::spirv(kShadowMiss)};
+    desc.hitGroups = {{vk::SpirvCode{}, vk::spirv(kAlphaMask)}};
+    desc.setLayouts = m_resources.setLayouts(m_set.layout());
+    desc.pushConstantBytes = sizeof(shared::RestirGiConstants);
+    return std::make_unique<vk::RayTracingPipeline>(ctx, desc);
+  };
+  m_temporal = visibilityPipeline(vk::spirv(kTemporal), "gi temporal");
+  m_spatial = visibilityPipeline(vk::spirv(kSpatial), "gi spatial");
+  m_shade = visibilityPipeline(vk::spirv(kShade), "gi shade");
+}
+
+shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings& settings, uint32_t frameIndex) const {
+  const RestirGiSettings& s = settings.restirGi;
+  shared::RestirGiConstants c{};
+  c.lobes = settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll;
+  c.biasMode = s.bias == BiasMode::Unbiased ? shared::kGiUnbiased : shared::kGiBiased;
+  c.frameIndex = frameIndex;
+  c.temporalCap = s.temporalCap;
+  c.depthThreshold = s.depthThreshold;
+  c.normalThresholdCos = std::cos(glm::radians(s.normalThresholdDegrees));
+  c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kGiMaxSpatialNeighbors);
+  c.spatialRadius = s.spatialRadius;
+  c.minDistance = s.minDistance * m_sceneDiagonal;
+  c.minCosine = std::cos(glm::radians(s.grazingDegrees));
+  c.maxJacobian = s.maxJacobian;
+  c.minReuseRoughness = s.minReuseRoughness;
+  return c;
+}
+
+void RestirGiPass::record(render::FrameContext& frame) {
+  const VkCommandBuffer cmd = frame.cmd;
+  if (!allocated()) allocate(cmd);
+  const render::RendererSettings& settings = frame.settings;
+  const IndirectSettings& indirect = settings.indirect;
+  const uint32_t w = m_resources.width(), h = m_resources.height();
+  const std::vector<VkDescriptorSet> sets = m_resources.sets(m_set.set());
+  auto barrier = [&] {
+    const VkPipelineStageFlags stage = VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR;
+    vk::memoryBarrier(cmd, stage, VK_ACCESS_SHADER_WRITE_BIT, stage, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  };
+
+  {
+    // The path from x_s on has one reflection less than the path from the pixel: x_s is the
+    // path tracer's vertex 1, so bounces and the roulette start shift by one.
+    const auto scope = frame.timer.scope(cmd, "gi-initial");
+    shared::PathTracingConstants p =
+        pathTracingConstants(m_resources.scene.lights(), settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll);
+    p.candidates = std::max(1u, indirect.candidates);
+    p.maxBounces = indirect.bounces - 1;
+    p.rrStart = std::max(2u, indirect.rrStart) - 1;
+    p.clampMax = indirect.clamp;
+    p.frameIndex = frame.frameIndex;
+    p.seed = settings.seed;
+    p.directMisSource = frame.directMis.enabled ? frame.directMis.source : shared::kInvalidLight;
+    p.directMisBoost = frame.directMis.lightBoost;
+    m_initial->trace(cmd, m_resources.sets(m_set.set()), &p, sizeof(p), w, h);
+    barrier();
+  }
+
+  shared::RestirGiConstants c = constants(settings, frame.frameIndex);
+  uint32_t slice = shared::kGiSliceInitial;
+  const bool temporal = settings.restirGi.temporal();
+  if (frame.historyCut) m_historyValid = false;
+  if (temporal) {
+    const auto scope = frame.timer.scope(cmd, "gi-temporal");
+    c.passSeed = shared::pcgHash(settings.seed + shared::kSeedGiTemporal);
+    c.inputSlice = slice;
+    c.historySlice = m_parity ? shared::kGiSliceTemporal0 : shared::kGiSliceTemporal1;
+    c.historyValid = m_historyValid && m_resources.gbuffer.hasPrevious() ? 1u : 0u;
+    c.outputSlice = m_parity ? shared::kGiSliceTemporal1 : shared::kGiSliceTemporal0;
+    m_temporal->trace(cmd, sets, &c, sizeof(c), w, h);
+    barrier();
+    slice = c.outputSlice;
+  }
+  if (settings.restirGi.spatial()) {
+    const auto scope = frame.timer.scope(cmd, "gi-spatial");
+    c.passSeed = shared::pcgHash(settings.seed + shared::kSeedGiSpatial);
+    c.inputSlice = slice;
+    c.outputSlice = shared::kGiSliceSpatial;
+    m_spatial->trace(cmd, sets, &c, sizeof(c), w, h);
+    barrier();
+    slice = c.outputSlice;
+  }
+  {
+    const auto scope = frame.timer.scope(cmd, "gi-shade");
+    c.inputSlice = slice;
+    m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
+  }
+  m_historyValid = temporal;
+  m_parity ^= 1u;
+}
+
+}  // namespace restir::passes

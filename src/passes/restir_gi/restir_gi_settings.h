@@ -1,0 +1,63 @@
+// ReSTIR GI settings (RendererSettings::restirGi), declared once in visit() (core/settings.h).
+// They apply while --indirect restir-gi; the path lengths, roulette and clamp are the indirect
+// group's (IndirectSettings), shared with the path tracer.
+#pragma once
+
+#include <cstdint>
+
+#include "core/settings.h"
+#include "passes/restir/direct_lighting_settings.h"
+#include "passes/restir_gi/restir_gi_io.h"
+
+namespace restir::passes {
+
+struct RestirGiSettings {
+  ReuseMode reuse = ReuseMode::Spatiotemporal;
+  BiasMode bias = BiasMode::Unbiased;
+  float temporalCap = 20.0f;             // history M <= temporalCap x current M
+  float depthThreshold = 0.1f;           // relative depth difference for reuse (0.1 = 10 %)
+  float normalThresholdDegrees = 25.0f;  // normal difference for reuse
+  uint32_t spatialNeighbors = 5;         // k, at most kGiMaxSpatialNeighbors
+  float spatialRadius = 30.0f;           // pixels (Ouyang 2021 used 30 at 1080p)
+  float minDistance = 0.005f;            // shortest reconnection, as a fraction of the scene's bounding-box diagonal
+  float grazingDegrees = 85.0f;          // reconnections whose angle to n_s exceeds this are rejected
+  float maxJacobian = 10.0f;             // shifts with |J| outside [1 / this, this] are rejected
+  float minReuseRoughness = 0.25f;       // smoother receivers (specular lobe on) keep their own path sample
+
+  bool operator==(const RestirGiSettings&) const = default;
+
+  bool temporal() const { return reuse == ReuseMode::Temporal || reuse == ReuseMode::Spatiotemporal; }
+  bool spatial() const { return reuse == ReuseMode::Spatial || reuse == ReuseMode::Spatiotemporal; }
+
+  template <typename V>
+  void visit(V& v) {
+    using settings::Range;
+    v(reuse, {"gi-reuse", "ReSTIR GI reuse of the first-bounce samples"}, settings::Choices<ReuseMode>(kReuseModeChoices));
+    v(bias, {"gi-bias", "ReSTIR GI combination: biased (1/M weights, no visibility in reuse) or unbiased (balance "
+                        "heuristic in temporal, pairwise MIS in spatial reuse, a visibility ray per target)"},
+      settings::Choices<BiasMode>(kBiasModeChoices));
+    v(temporalCap, {"gi-temporal-cap", "ReSTIR GI: history M is capped at this times the current M", "x M"},
+      Range<float>{0.0f, 1e6f});
+    v(depthThreshold, {"gi-depth-threshold", "ReSTIR GI reuse: maximum relative depth difference (0.1 = 10 %)"},
+      Range<float>{0.0f, 1e6f});
+    v(normalThresholdDegrees, {"gi-normal-threshold", "ReSTIR GI reuse: maximum normal difference", "degrees"},
+      Range<float>{0.0f, 180.0f});
+    v(spatialNeighbors, {"gi-spatial-neighbors", "ReSTIR GI spatial reuse: neighbours (k)"},
+      Range<uint32_t>{0, shared::kGiMaxSpatialNeighbors});
+    v(spatialRadius, {"gi-spatial-radius", "ReSTIR GI spatial reuse: radius of the neighbour disk", "px"},
+      Range<float>{0.0f, 4096.0f});
+    v(minDistance, {"gi-min-distance", "ReSTIR GI: reject reconnections shorter than this fraction of the scene's "
+                                       "bounding-box diagonal"},
+      Range<float>{0.0f, 1.0f});
+    v(grazingDegrees, {"gi-grazing-angle", "ReSTIR GI: reject reconnections more than this far from the sample "
+                                           "point's normal", "degrees"},
+      Range<float>{0.0f, 90.0f});
+    v(maxJacobian, {"gi-max-jacobian", "ReSTIR GI: reject shifts whose Jacobian is above this or below its inverse"},
+      Range<float>{1.0f, 1e30f});
+    v(minReuseRoughness, {"gi-min-roughness", "ReSTIR GI: receivers smoother than this perceptual roughness keep "
+                                              "their own path sample (no reuse; ignored with --lambert)"},
+      Range<float>{0.0f, 1.0f});
+  }
+};
+
+}  // namespace restir::passes
