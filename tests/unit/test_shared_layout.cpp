@@ -13,6 +13,7 @@
 #include "passes/gbuffer/gbuffer_io.h"
 #include "passes/indirect/indirect_io.h"
 #include "passes/restir/restir_io.h"
+#include "passes/restir_gi/restir_gi_io.h"
 #include "shared/bindings.h"
 #include "shared/alias_table.h"
 #include "shared/camera.h"
@@ -182,6 +183,7 @@ TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
   RESTIR_EXPECT_PUSH_CONSTANTS(BilateralConstants, pad2, 8);
   RESTIR_EXPECT_PUSH_CONSTANTS(SvgfConstants, spatialHistory, 12);
   RESTIR_EXPECT_PUSH_CONSTANTS(PresentConstants, pad, 4);
+  RESTIR_EXPECT_PUSH_CONSTANTS(RestirGiConstants, minReuseRoughness, 17);
 }
 
 TEST(SharedLayout, PresampledLightIs128Bytes) {
