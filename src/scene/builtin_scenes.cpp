@@ -1,6 +1,7 @@
 // The built-in scenes (no files): "default" (a lit room with a material sweep and 1,928 small
-// lights), "many-lights" (N emissive triangles over a ground plane, up to millions) and "plane"
-// (an analytic test plane). Reached through makeBuiltinScene / loadScene("builtin:NAME").
+// lights), "many-lights" (N emissive triangles over a ground plane, up to millions), "plane"
+// (an analytic test plane) and "bleed" (a closed Lambertian room whose light falls on a red wall:
+// colour bleeding for indirect-lighting tests). Reached through makeBuiltinScene / loadScene("builtin:NAME").
 #include <cmath>
 
 #include <fmt/format.h>
@@ -325,9 +326,63 @@ Scene makePlaneScene() {
   return scene;
 }
 
+// ---- builtin:bleed -----------------------------------------------------------------------------
+// A closed room x in [-2,2], y in [0,3], z in [-2,2] (m), every surface Lambertian (roughness 1,
+// metalness 0): white floor, ceiling, back and front walls, a saturated red left wall and a green
+// right wall, a white block, and one single-sided emissive square (0.6 m, radiance 12) on the
+// ceiling 0.5 m from the red wall, so most of the light reaches the rest of the room after a
+// reflection off the red wall. The camera stands inside, near the front wall.
+Scene makeBleedScene() {
+  Scene scene;
+  scene.source = "builtin:bleed";
+  const float w = 2.0f, h = 3.0f;
+  const Material white = makeMaterial(glm::vec3(0.8f), 1.0f, 0.0f);
+  struct Wall {
+    glm::vec3 center, halfU, halfV;
+    Material material;
+  };
+  const Wall walls[] = {
+      {{0, 0, 0}, {w, 0, 0}, {0, 0, w}, white},                                                   // floor, +Y
+      {{0, h, 0}, {w, 0, 0}, {0, 0, -w}, white},                                                  // ceiling, -Y
+      {{0, h / 2, -w}, {w, 0, 0}, {0, -h / 2, 0}, white},                                         // back, +Z
+      {{0, h / 2, w}, {-w, 0, 0}, {0, -h / 2, 0}, white},                                         // front, -Z
+      {{-w, h / 2, 0}, {0, 0, -w}, {0, -h / 2, 0}, makeMaterial({0.85f, 0.08f, 0.05f}, 1.0f, 0.0f)},  // left, +X
+      {{w, h / 2, 0}, {0, 0, w}, {0, -h / 2, 0}, makeMaterial({0.08f, 0.7f, 0.1f}, 1.0f, 0.0f)},      // right, -X
+  };
+  Mesh room;
+  room.name = "room";
+  for (const Wall& wall : walls) {
+    Primitive primitive;
+    primitive.material = addMaterial(scene, wall.material);
+    appendQuad(primitive, wall.center, wall.halfU, wall.halfV);
+    room.primitives.push_back(std::move(primitive));
+  }
+  addInstance(scene, "room", addMesh(scene, std::move(room)), glm::mat4(1.0f));
+
+  Mesh block;
+  block.name = "block";
+  Primitive blockPrimitive;
+  blockPrimitive.material = addMaterial(scene, white);
+  appendBox(blockPrimitive, glm::vec3(0.0f), glm::vec3(0.4f, 0.8f, 0.4f));
+  block.primitives.push_back(std::move(blockPrimitive));
+  addInstance(scene, "block", addMesh(scene, std::move(block)),
+              glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0.8f, -0.8f)));
+
+  Mesh light;
+  light.name = "ceiling light";
+  Primitive lightPrimitive;
+  lightPrimitive.material = addMaterial(scene, makeEmitter(glm::vec3(12.0f), false));
+  appendQuad(lightPrimitive, {-1.5f, h - 0.01f, -0.5f}, {0.3f, 0, 0}, {0, 0, -0.3f});  // facing down
+  light.primitives.push_back(std::move(lightPrimitive));
+  addInstance(scene, "ceiling light", addMesh(scene, std::move(light)), glm::mat4(1.0f));
+
+  scene.cameras.push_back(lookAtCamera("inside", {0.6f, 1.6f, 1.9f}, {-0.3f, 1.0f, -2.0f}, 60.0f));
+  return scene;
+}
+
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"default", "many-lights", "plane"}; }
+std::vector<std::string> builtinSceneNames() { return {"default", "many-lights", "plane", "bleed"}; }
 
 // builtin:default     the room described at makeDefaultScene: 1,800 emissive triangles (900
 //                     panels in 30 hues) + 120 point + 8 spot lights, a textured floor, 18
@@ -340,6 +395,8 @@ std::vector<std::string> builtinSceneNames() { return {"default", "many-lights",
 //                     (0.25, 0.5, 0.75), roughness 0.5, metallic 0; uv (0,0) at (-5,5,0), (1,1)
 //                     at (5,-5,0). Camera at (0,0,5) looking down -Z, up +Y, yfov 45 degrees,
 //                     aspect from the image. No lights: tests add the PunctualLight they need.
+// builtin:bleed       the closed Lambertian room of makeBleedScene: one emissive ceiling square
+//                     next to a red wall, a green wall, a white block (colour bleeding).
 Scene makeBuiltinScene(const std::string& name, const LoadOptions& options) {
   Scene scene;
   if (name == "default") {
@@ -348,8 +405,10 @@ Scene makeBuiltinScene(const std::string& name, const LoadOptions& options) {
     scene = makeManyLightsScene(options.builtinLights ? options.builtinLights : kManyLightsDefault);
   } else if (name == "plane") {
     scene = makePlaneScene();
+  } else if (name == "bleed") {
+    scene = makeBleedScene();
   } else {
-    throw Error(fmt::format("builtin:{}: unknown built-in scene (known: default, many-lights, plane)", name));
+    throw Error(fmt::format("builtin:{}: unknown built-in scene (known: default, many-lights, plane, bleed)", name));
   }
   if (options.sortTriangles) sortTrianglesMorton(scene);
   collectEmissiveTriangles(scene);

@@ -1,0 +1,307 @@
+// ReSTIR GI (src/passes/restir_gi): accumulated, it converges to the path tracer's indirect
+// lighting (unbiased within 1 %, biased within 3 %, plus the noise of both) on CornellBox
+// (--lambert) and builtin:bleed, and leaves the direct lighting's BRDF half exactly as the path
+// tracer does; its reservoirs' confidence grows as temporal reuse says; an orbiting camera gives
+// no NaN and no runaway weights; the --indirect choices on the command line. Tolerances come from
+// the spread of independent batches.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "common/run_command.h"
+#include "common/test_paths.h"
+#include "core/metrics.h"
+#include "gpu_test_util.h"
+#include "scene/camera_path.h"
+#include "scene/loader.h"
+
+namespace restir::test {
+namespace {
+
+using render::Aov;
+
+// Mean and standard error of independent samples.
+struct MeanSe {
+  double mean = 0.0, se = 0.0;
+};
+MeanSe meanSe(const std::vector<double>& v) {
+  MeanSe r;
+  for (double x : v) r.mean += x;
+  r.mean /= double(v.size());
+  double s = 0.0;
+  for (double x : v) s += (x - r.mean) * (x - r.mean);
+  r.se = std::sqrt(s / double(v.size() - 1) / double(v.size()));
+  return r;
+}
+
+// Per pixel and channel: mean over batches, and the variance of that mean from their spread.
+struct Converged {
+  ImageF mean;
+  std::vector<double> varianceOfMean;
+};
+Converged fromBatches(const std::vector<ImageF>& batches) {
+  const uint32_t w = batches[0].width, h = batches[0].height;
+  Converged c;
+  c.mean = ImageF(w, h);
+  c.varianceOfMean.assign(size_t(w) * h * 3, 0.0);
+  const double B = double(batches.size());
+  for (size_t p = 0; p < size_t(w) * h; ++p) {
+    for (size_t ch = 0; ch < 3; ++ch) {
+      double s = 0.0, s2 = 0.0;
+      for (const ImageF& b : batches) {
+        const double v = b.rgba[p * 4 + ch];
+        s += v;
+        s2 += v * v;
+      }
+      const double m = s / B;
+      c.mean.rgba[p * 4 + ch] = float(m);
+      c.varianceOfMean[p * 3 + ch] = std::max(0.0, (s2 - B * m * m) / (B - 1)) / B;
+    }
+    c.mean.rgba[p * 4 + 3] = 1.0f;
+  }
+  return c;
+}
+
+// E[relMSE] of two independent unbiased estimates of one image.
+double expectedRelMse(const Converged& a, const Converged& b) {
+  double sum = 0.0;
+  for (size_t p = 0; p < size_t(b.mean.width) * b.mean.height; ++p)
+    for (size_t ch = 0; ch < 3; ++ch) {
+      const double ref = b.mean.rgba[p * 4 + ch];
+      sum += (a.varianceOfMean[p * 3 + ch] + b.varianceOfMean[p * 3 + ch]) / (ref * ref + kRelMseEpsilon);
+    }
+  return sum / (double(b.mean.width) * b.mean.height * 3);
+}
+
+// What B independent batches of L frames of one indirect mode give: per batch the mean over its
+// frames of the indirect and direct AOVs.
+struct Batches {
+  std::vector<ImageF> indirect;
+  std::vector<double> indirectMeans, directMeans;
+};
+
+Batches runBatches(const scene::Scene& s, const scene::Camera& cam, render::RendererSettings rs, uint32_t B,
+                   uint32_t L) {
+  Batches out;
+  for (uint32_t b = 0; b < B; ++b) {
+    rs.seed = 100 + b;
+    render::Renderer r(gpuContext(), s, rs);
+    ImageF sum(rs.width, rs.height);
+    double direct = 0.0;
+    for (uint32_t f = 0; f < L; ++f) {
+      render::FrameInput in;
+      in.camera = in.prevCamera = cam;
+      in.frameIndex = 1000 * b + f;
+      r.render(in);
+      const ImageF ind = r.readback(Aov::Indirect);
+      for (size_t i = 0; i < sum.rgba.size(); ++i) sum.rgba[i] += ind.rgba[i] / float(L);
+      direct += imageMean(r.readback(Aov::Direct)) / double(L);
+    }
+    EXPECT_TRUE(allFinite(sum));
+    out.indirectMeans.push_back(imageMean(sum));
+    out.directMeans.push_back(direct);
+    out.indirect.push_back(std::move(sum));
+  }
+  return out;
+}
+
+struct GiCase {
+  const char* scene;
+  passes::BiasMode bias;
+};
+
+std::string caseName(const GiCase& c) {
+  return fmt::format("{}_{}", c.scene, c.bias == passes::BiasMode::Unbiased ? "Unbiased" : "Biased");
+}
+
+class RestirGiConvergence : public GpuTest, public ::testing::WithParamInterface<GiCase> {};
+
+// Spatiotemporal ReSTIR GI (jittered, 3 reflections, diffuse lobe only) accumulated over B
+// independent batches of L frames, against the path tracer (--indirect path) with the same
+// batches: the indirect AOV's image mean within 1 % (unbiased) or 3 % (biased) plus 3 combined
+// standard errors, the standard error below 0.5 %. Unbiased also per pixel: relMSE below 3x what
+// the two estimates' variances predict. And the direct AOV (light samples plus the first BRDF
+// ray's MIS-weighted emission) agrees between the two modes within 4 standard errors: GI
+// closes the paths of one reflection exactly as the path tracer does.
+TEST_P(RestirGiConvergence, IndirectConvergesToThePathTracer) {
+  const GiCase c = GetParam();
+  const bool cornell = std::string(c.scene) == "CornellBox";
+  scene::Scene s;
+  if (cornell) {
+    RESTIR_REQUIRE_SHARED_SCENES(dir);
+    s = scene::loadScene((dir / "CornellBox/glTF/cornellBox.gltf").string());
+  } else {
+    s = scene::loadScene("builtin:bleed");
+  }
+  const scene::Camera cam = s.cameras.at(0);
+  const uint32_t B = 16, L = 48;
+  render::RendererSettings rs;
+  rs.width = 32;
+  rs.height = 24;
+  rs.jitter = true;
+  rs.direct.mode = passes::DirectMode::Power;  // the direct part is not under test: cheap and independent per frame
+  rs.direct.lambertOnly = true;
+  rs.indirect.bounces = 3;
+  rs.restirGi.bias = c.bias;
+  rs.restirGi.spatialRadius = 6.0f;  // the radius scaled to a 32 px wide image
+
+  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  const Batches gi = runBatches(s, cam, rs, B, L);
+  rs.indirect.mode = passes::IndirectMode::Path;
+  const Batches path = runBatches(s, cam, rs, B, L);
+
+  const MeanSe g = meanSe(gi.indirectMeans), p = meanSe(path.indirectMeans);
+  const double ratio = g.mean / p.mean;
+  const double se = std::hypot(g.se, p.se) / p.mean;
+  const Converged a = fromBatches(gi.indirect), ref = fromBatches(path.indirect);
+  const ImageError err = compareImages(a.mean, ref.mean);
+  const double expected = expectedRelMse(a, ref);
+  const MeanSe gd = meanSe(gi.directMeans), pd = meanSe(path.directMeans);
+  std::cout << fmt::format("{}: indirect restir-gi {:.5f} +- {:.5f}, path {:.5f} +- {:.5f}, ratio {:.4f} (se {:.4f}); "
+                           "relMSE {:.4g} (expected {:.4g}); direct {:.5f} vs {:.5f}\n",
+                           caseName(c), g.mean, g.se, p.mean, p.se, ratio, se, err.relMse, expected, gd.mean, pd.mean);
+  RecordProperty("mean_ratio", fmt::format("{:.4f}", ratio));
+  RecordProperty("ratio_se", fmt::format("{:.4f}", se));
+  RecordProperty("relmse", fmt::format("{:.4g}", err.relMse));
+  const bool unbiased = c.bias == passes::BiasMode::Unbiased;
+  EXPECT_GT(p.mean, 0.0);
+  EXPECT_NEAR(ratio, 1.0, (unbiased ? 0.01 : 0.03) + 3.0 * se);
+  EXPECT_LT(se, 0.005);
+  if (unbiased) EXPECT_LT(err.relMse, 3.0 * expected);
+  EXPECT_NEAR(gd.mean, pd.mean, 4.0 * std::hypot(gd.se, pd.se) + 1e-3 * pd.mean);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, RestirGiConvergence,
+                         ::testing::Values(GiCase{"CornellBox", passes::BiasMode::Unbiased},
+                                           GiCase{"CornellBox", passes::BiasMode::Biased},
+                                           GiCase{"Bleed", passes::BiasMode::Unbiased},
+                                           GiCase{"Bleed", passes::BiasMode::Biased}),
+                         [](const auto& info) { return caseName(info.param); });
+
+class RestirGiReservoirs : public GpuTest {};
+
+// Temporal reuse alone with a still camera: every frame streams this frame's one candidate and
+// the history, so after F frames the final M is F wherever the surface was seen (M cap 20 not
+// reached); W and the reconnection length are positive where a sample exists. The AOVs read
+// back what the pass wrote.
+TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
+  const scene::Scene s = scene::loadScene("builtin:bleed");
+  render::RendererSettings rs;
+  rs.width = 24;
+  rs.height = 16;
+  rs.direct.mode = passes::DirectMode::Power;
+  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  rs.restirGi.reuse = passes::ReuseMode::Temporal;
+  render::Renderer r(gpuContext(), s, rs);
+  EXPECT_EQ(imageMean(r.readback(Aov::GiReservoirM)), 0.0) << "black before the pass ran";
+  const uint32_t F = 6;
+  for (uint32_t f = 0; f < F; ++f) {
+    render::FrameInput in;
+    in.camera = in.prevCamera = s.cameras.at(0);
+    in.frameIndex = f;
+    r.render(in);
+  }
+  const ImageF m = r.readback(Aov::GiReservoirM), w = r.readback(Aov::GiReservoirW),
+               d = r.readback(Aov::GiSampleDistance), depth = r.readback(Aov::Depth);
+  size_t surfaces = 0, exact = 0, withSample = 0, consistent = 0;
+  for (uint32_t y = 0; y < m.height; ++y)
+    for (uint32_t x = 0; x < m.width; ++x) {
+      if (depth.at(x, y)[0] <= 0.0f) continue;
+      ++surfaces;
+      exact += m.at(x, y)[0] == float(F);
+      if (w.at(x, y)[0] > 0.0f) {
+        ++withSample;
+        consistent += d.at(x, y)[0] > 0.0f && d.at(x, y)[0] < 8.0f;  // inside the 4 x 3 x 4 m room
+      }
+    }
+  EXPECT_EQ(surfaces, size_t(m.width) * m.height) << "a closed room";
+  EXPECT_GE(exact, surfaces * 95 / 100);
+  EXPECT_GE(withSample, surfaces * 80 / 100);
+  EXPECT_EQ(consistent, withSample);
+}
+
+class RestirGiMotion : public GpuTest, public ::testing::WithParamInterface<passes::BiasMode> {};
+
+// An orbiting camera (the --camera-path orbit of the front ends, one turn in 60 frames) over
+// builtin:default with the full BRDF, jitter and reprojected accumulation: 24 frames of
+// spatiotemporal GI give finite colour, indirect and GI AOVs every frame, and the indirect
+// image mean of each frame stays below 3x the path tracer's mean over the same frames (a
+// runaway W under motion would break it).
+TEST_P(RestirGiMotion, OrbitingCameraGivesNoNaNAndNoRunaway) {
+  const scene::Scene s = scene::loadScene("builtin:default");
+  const scene::CameraPath orbit = scene::CameraPath::orbit(s.cameras.at(0), s.bounds(), 60.0f);
+  render::RendererSettings rs;
+  rs.width = 48;
+  rs.height = 27;
+  rs.jitter = true;
+  rs.accumulate = true;
+  rs.direct.mode = passes::DirectMode::Restir;
+  rs.restirGi.bias = GetParam();
+  rs.restirGi.spatialRadius = 8.0f;
+  const uint32_t frames = 24;
+  auto run = [&](passes::IndirectMode mode, std::vector<double>& means) {
+    rs.indirect.mode = mode;
+    render::Renderer r(gpuContext(), s, rs);
+    for (uint32_t f = 0; f < frames; ++f) {
+      render::FrameInput in;
+      in.camera = orbit.at(s.cameras.at(0), float(f));
+      in.prevCamera = orbit.at(s.cameras.at(0), float(f == 0 ? 0 : f - 1));
+      in.frame = float(f);
+      in.frameIndex = f;
+      r.render(in);
+      const ImageF ind = r.readback(Aov::Indirect);
+      EXPECT_TRUE(allFinite(ind)) << "frame " << f;
+      if (mode == passes::IndirectMode::RestirGi) {
+        EXPECT_TRUE(allFinite(r.readback(Aov::Color))) << "frame " << f;
+        EXPECT_TRUE(allFinite(r.readback(Aov::GiReservoirW))) << "frame " << f;
+        EXPECT_TRUE(allFinite(r.readback(Aov::GiReservoirM))) << "frame " << f;
+      }
+      means.push_back(imageMean(ind));
+    }
+  };
+  std::vector<double> gi, path;
+  run(passes::IndirectMode::RestirGi, gi);
+  run(passes::IndirectMode::Path, path);
+  double pathMean = 0.0;
+  for (double v : path) pathMean += v / double(path.size());
+  const double worst = *std::max_element(gi.begin(), gi.end());
+  std::cout << fmt::format("orbit ({}): indirect mean per frame, path {:.5f}; restir-gi worst frame {:.5f}, last {:.5f}\n",
+                           GetParam() == passes::BiasMode::Unbiased ? "unbiased" : "biased", pathMean, worst,
+                           gi.back());
+  EXPECT_GT(pathMean, 0.0);
+  EXPECT_LT(worst, 3.0 * pathMean);
+  EXPECT_GT(gi.back(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bias, RestirGiMotion, ::testing::Values(passes::BiasMode::Unbiased, passes::BiasMode::Biased),
+                         [](const auto& info) {
+                           return std::string(info.param == passes::BiasMode::Unbiased ? "Unbiased" : "Biased");
+                         });
+
+// The command line: `--indirect on` is the path tracer and prints as "path", restir-gi renders
+// with its AOVs, a wrong name is rejected with exit code 2.
+TEST(RestirGiCli, IndirectChoicesAndAovs) {
+  const auto dir = std::filesystem::temp_directory_path() / ("restir_gi_cli_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string bin = std::string(RESTIR_BINARY) + " render --scene builtin:bleed --width 16 --height 12 --quiet";
+  const RunResult on = runCommand(bin + " --indirect on --print-settings");
+  ASSERT_EQ(on.exitCode, 0) << on.output;
+  EXPECT_NE(on.output.find("--indirect path\n"), std::string::npos) << on.output;
+  const RunResult gi = runCommand(bin + " --indirect restir-gi --frames 3 --aov gi-reservoir-m --out " +
+                                  (dir / "m.exr").string());
+  ASSERT_EQ(gi.exitCode, 0) << gi.output;
+  EXPECT_GT(imageMean(readExr((dir / "m.exr").string())), 1.0);
+  const RunResult bad = runCommand(bin + " --indirect gi --out " + (dir / "x.exr").string());
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("restir-gi"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace restir::test
