@@ -6,6 +6,8 @@
 // the spread of independent batches.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -301,6 +303,128 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
   EXPECT_EQ(bad.exitCode, 2) << bad.output;
   EXPECT_NE(bad.output.find("restir-gi"), std::string::npos) << bad.output;
   std::filesystem::remove_all(dir);
+}
+
+
+// ---- Quality measurement (not run by default) -------------------------------------------------
+//
+// DISABLED_: a measurement, not a test; bench/gi_quality.sh runs it (at 1080p on the GPU machine).
+// For CornellBox and builtin:default, a still camera (frame `warmup`) and an orbiting one
+// (frame `moving` of --camera-path orbit), with the default settings (full BRDF, 3 reflections,
+// ReSTIR DI, pixel centres): the one-frame relMSE of the indirect AOV of restir-gi and of path
+// against the path tracer's indirect AOV averaged over `refFrames` frames of that frame's camera
+// and animation time, and, with --denoise svgf, the relMSE of SVGF's output with each input
+// against the mean lighting of the same reference frames (direct by RIS, so that reference is
+// unbiased), next to the raw lighting's. The reference's own relMSE is estimated from its first
+// half (relMSE(half, full) = its error). Environment: RESTIR_GI_QUALITY_SIZE (WxH, default
+// 256x144), RESTIR_GI_QUALITY_REF (frames, default 128), RESTIR_GI_QUALITY_WARMUP (default 32),
+// RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default).
+
+uint32_t envUint(const char* name, uint32_t fallback) {
+  const char* v = std::getenv(name);
+  return v ? uint32_t(std::stoul(v)) : fallback;
+}
+
+struct QualityFrame {
+  double indirectRelMse = 0.0, rawRelMse = 0.0, svgfRelMse = 0.0;
+};
+
+TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
+  uint32_t W = 256, H = 144;
+  if (const char* size = std::getenv("RESTIR_GI_QUALITY_SIZE")) {
+    ASSERT_EQ(std::sscanf(size, "%ux%u", &W, &H), 2) << "RESTIR_GI_QUALITY_SIZE=" << size << ": expected WxH";
+  }
+  const uint32_t refFrames = envUint("RESTIR_GI_QUALITY_REF", 128), warmup = envUint("RESTIR_GI_QUALITY_WARMUP", 32);
+  const std::string scenes = std::getenv("RESTIR_GI_QUALITY_SCENES") ? std::getenv("RESTIR_GI_QUALITY_SCENES")
+                                                                     : "cornell,default";
+  for (const std::string name : {"cornell", "default"}) {
+    if (scenes.find(name) == std::string::npos) continue;
+    scene::Scene s;
+    if (name == "cornell") {
+      const auto dir = sharedScenesDir();
+      if (!dir) {
+        std::cout << "cornell: shared scenes not found, skipped\n";
+        continue;
+      }
+      s = scene::loadScene((*dir / "CornellBox/glTF/cornellBox.gltf").string());
+    } else {
+      s = scene::loadScene("builtin:default");
+    }
+    const scene::Camera base = s.cameras.at(0);
+    const scene::CameraPath orbit = scene::CameraPath::orbit(base, s.bounds());
+    for (const bool moving : {false, true}) {
+      const uint32_t last = warmup - 1;
+      auto cameraAt = [&](uint32_t f) { return moving ? orbit.at(base, float(f)) : base; };
+      render::RendererSettings rs;
+      rs.width = W;
+      rs.height = H;
+      // Reference: the path tracer at frame `last`'s camera and time, RIS direct lighting.
+      rs.direct.mode = passes::DirectMode::Ris;
+      rs.indirect.mode = passes::IndirectMode::Path;
+      ImageF refIndirect(W, H), refLighting(W, H), halfIndirect(W, H);
+      {
+        render::Renderer r(gpuContext(), s, rs);
+        for (uint32_t f = 0; f < refFrames; ++f) {
+          render::FrameInput in;
+          in.camera = in.prevCamera = cameraAt(last);
+          in.frame = float(last);
+          in.frameIndex = 7919 + f;
+          r.render(in);
+          const ImageF ind = r.readback(Aov::Indirect), lit = r.readback(Aov::Denoised);
+          for (size_t i = 0; i < refIndirect.rgba.size(); ++i) {
+            refIndirect.rgba[i] += ind.rgba[i] / float(refFrames);
+            refLighting.rgba[i] += lit.rgba[i] / float(refFrames);
+            if (f < refFrames / 2) halfIndirect.rgba[i] += ind.rgba[i] / float(refFrames / 2);
+          }
+        }
+      }
+      const double refError = compareImages(halfIndirect, refIndirect).relMse;
+      // The measured frame of each mode, with SVGF on (its input, the indirect AOV, is the same).
+      rs.direct.mode = passes::DirectMode::Restir;
+      rs.denoise.mode = passes::DenoiseMode::Svgf;
+      QualityFrame q[2];
+      for (int m = 0; m < 2; ++m) {
+        rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
+        render::Renderer r(gpuContext(), s, rs);
+        for (uint32_t f = 0; f <= last; ++f) {
+          render::FrameInput in;
+          in.camera = cameraAt(f);
+          in.prevCamera = cameraAt(f == 0 ? 0 : f - 1);
+          in.frame = moving ? float(f) : float(last);
+          in.frameIndex = f;
+          r.render(in);
+        }
+        const ImageF ind = r.readback(Aov::Indirect);
+        EXPECT_TRUE(allFinite(ind));
+        q[m].indirectRelMse = compareImages(ind, refIndirect).relMse;
+        q[m].svgfRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
+      }
+      // The raw lighting (no denoiser) of the same frames.
+      rs.denoise.mode = passes::DenoiseMode::None;
+      for (int m = 0; m < 2; ++m) {
+        rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
+        render::Renderer r(gpuContext(), s, rs);
+        for (uint32_t f = 0; f <= last; ++f) {
+          render::FrameInput in;
+          in.camera = cameraAt(f);
+          in.prevCamera = cameraAt(f == 0 ? 0 : f - 1);
+          in.frame = moving ? float(f) : float(last);
+          in.frameIndex = f;
+          r.render(in);
+        }
+        q[m].rawRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
+      }
+      const std::string line = fmt::format(
+          "gi-quality {} {} {}x{} frame {}: indirect relMSE path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
+          "lighting raw path {:.4g}, restir-gi {:.4g}; svgf path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
+          "reference error {:.3g} ({} frames)",
+          name, moving ? "moving" : "still", W, H, last, q[0].indirectRelMse, q[1].indirectRelMse,
+          q[0].indirectRelMse / q[1].indirectRelMse, q[0].rawRelMse, q[1].rawRelMse, q[0].svgfRelMse,
+          q[1].svgfRelMse, q[0].svgfRelMse / q[1].svgfRelMse, refError, refFrames);
+      std::cout << line << std::endl;
+      RecordProperty(fmt::format("{}_{}", name, moving ? "moving" : "still"), line);
+    }
+  }
 }
 
 }  // namespace
