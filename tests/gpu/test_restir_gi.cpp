@@ -175,7 +175,9 @@ TEST_P(RestirGiConvergence, IndirectConvergesToThePathTracer) {
   EXPECT_GT(p.mean, 0.0);
   EXPECT_NEAR(ratio, 1.0, (unbiased ? 0.01 : 0.03) + 3.0 * se);
   EXPECT_LT(se, 0.005);
-  if (unbiased) EXPECT_LT(err.relMse, 3.0 * expected);
+  if (unbiased) {
+    EXPECT_LT(err.relMse, 3.0 * expected);
+  }
   EXPECT_NEAR(gd.mean, pd.mean, 4.0 * std::hypot(gd.se, pd.se) + 1e-3 * pd.mean);
 }
 
@@ -184,7 +186,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, RestirGiConvergence,
                                            GiCase{"CornellBox", passes::BiasMode::Biased},
                                            GiCase{"Bleed", passes::BiasMode::Unbiased},
                                            GiCase{"Bleed", passes::BiasMode::Biased}),
-                         [](const auto& info) { return caseName(info.param); });
+                         [](const auto& p) { return caseName(p.param); });
 
 class RestirGiReservoirs : public GpuTest {};
 
@@ -282,8 +284,8 @@ TEST_P(RestirGiMotion, OrbitingCameraGivesNoNaNAndNoRunaway) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bias, RestirGiMotion, ::testing::Values(passes::BiasMode::Unbiased, passes::BiasMode::Biased),
-                         [](const auto& info) {
-                           return std::string(info.param == passes::BiasMode::Unbiased ? "Unbiased" : "Biased");
+                         [](const auto& p) {
+                           return std::string(p.param == passes::BiasMode::Unbiased ? "Unbiased" : "Biased");
                          });
 
 // The command line: `--indirect on` is the path tracer and prints as "path", restir-gi renders
