@@ -90,16 +90,20 @@ struct Batches {
 
 Batches runBatches(const scene::Scene& s, const scene::Camera& cam, render::RendererSettings rs, uint32_t B,
                    uint32_t L) {
+  // One renderer; each batch has its own --seed and starts without history (resetHistory), so
+  // the batches are independent.
   Batches out;
+  render::Renderer r(gpuContext(), s, rs);
   for (uint32_t b = 0; b < B; ++b) {
     rs.seed = 100 + b;
-    render::Renderer r(gpuContext(), s, rs);
+    r.applySettings(rs);
+    r.resetHistory();
     ImageF sum(rs.width, rs.height);
     double direct = 0.0;
     for (uint32_t f = 0; f < L; ++f) {
       render::FrameInput in;
       in.camera = in.prevCamera = cam;
-      in.frameIndex = 1000 * b + f;
+      in.frameIndex = 1000 * b + f;  // the direct pass's streams follow the frame index, not --seed
       r.render(in);
       const ImageF ind = r.readback(Aov::Indirect);
       for (size_t i = 0; i < sum.rgba.size(); ++i) sum.rgba[i] += ind.rgba[i] / float(L);
@@ -126,11 +130,12 @@ class RestirGiConvergence : public GpuTest, public ::testing::WithParamInterface
 
 // Spatiotemporal ReSTIR GI (jittered, 3 reflections, diffuse lobe only) accumulated over B
 // independent batches of L frames, against the path tracer (--indirect path) with the same
-// batches: the indirect AOV's image mean within 1 % (unbiased) or 3 % (biased) plus 3 combined
-// standard errors, the standard error below 0.5 %. Unbiased also per pixel: relMSE below 3x what
-// the two estimates' variances predict. And the direct AOV (light samples plus the first BRDF
-// ray's MIS-weighted emission) agrees between the two modes within 4 standard errors: GI
-// closes the paths of one reflection exactly as the path tracer does.
+// batches: the indirect AOV's image mean within 1 % (unbiased) or 3 % (biased) plus 3 standard
+// errors of the paired difference, that standard error below 0.5 %. Unbiased also per pixel:
+// relMSE below 3x what the two estimates' variances predict (an upper bound: they are positively
+// correlated). And the direct AOV (light samples plus the first BRDF ray's MIS-weighted
+// emission) agrees between the two modes within 4 standard errors plus 0.1 %: GI closes the paths
+// of one reflection exactly as the path tracer does.
 TEST_P(RestirGiConvergence, IndirectConvergesToThePathTracer) {
   const GiCase c = GetParam();
   const bool cornell = std::string(c.scene) == "CornellBox";
@@ -142,25 +147,34 @@ TEST_P(RestirGiConvergence, IndirectConvergesToThePathTracer) {
     s = scene::loadScene("builtin:bleed");
   }
   const scene::Camera cam = s.cameras.at(0);
-  const uint32_t B = 16, L = 48;
+  const uint32_t B = 32, L = 32;
   render::RendererSettings rs;
-  rs.width = 32;
-  rs.height = 24;
+  rs.width = 48;
+  rs.height = 36;
   rs.jitter = true;
   rs.direct.mode = passes::DirectMode::Power;  // the direct part is not under test: cheap and independent per frame
   rs.direct.lambertOnly = true;
   rs.indirect.bounces = 3;
   rs.restirGi.bias = c.bias;
-  rs.restirGi.spatialRadius = 6.0f;  // the radius scaled to a 32 px wide image
+  rs.restirGi.spatialRadius = 3.0f;  // 6 % of the width (the default 30 px is 1.6 % of 1920)
+  // A short history: reuse spreads CornellBox's rare bright paths (x_s on the ceiling above the
+  // light) over many pixels and frames, and the batch means' spread with the default cap of 20
+  // left a standard error of 1.4 % (cap 4: 0.5 % at 24 batches). Unbiasedness does not depend on the cap.
+  rs.restirGi.temporalCap = 4.0f;
 
   rs.indirect.mode = passes::IndirectMode::RestirGi;
   const Batches gi = runBatches(s, cam, rs, B, L);
   rs.indirect.mode = passes::IndirectMode::Path;
   const Batches path = runBatches(s, cam, rs, B, L);
 
+  // Batch b of both modes has the same --seed and frame indices, and GI's initial samples are the
+  // path tracer's paths (the same random stream), so the two are correlated: the standard error
+  // of the ratio comes from the paired differences.
   const MeanSe g = meanSe(gi.indirectMeans), p = meanSe(path.indirectMeans);
+  std::vector<double> differences;
+  for (uint32_t b = 0; b < B; ++b) differences.push_back(gi.indirectMeans[b] - path.indirectMeans[b]);
   const double ratio = g.mean / p.mean;
-  const double se = std::hypot(g.se, p.se) / p.mean;
+  const double se = meanSe(differences).se / p.mean;
   const Converged a = fromBatches(gi.indirect), ref = fromBatches(path.indirect);
   const ImageError err = compareImages(a.mean, ref.mean);
   const double expected = expectedRelMse(a, ref);

@@ -208,7 +208,6 @@ struct ShiftRules {
   float minCosine = 0.7f;    // 46 degrees: the patch's far parts are rejected from some receivers
   float maxJacobian = 3.0f;
   bool useJacobian = true;   // false: the control that leaves |J| out
-  bool unbiased = true;      // false: 1/M weights
 };
 
 // gi_spatial.rgen's combination at receivers[0] of every receiver's reservoir (no occluders:
@@ -230,10 +229,6 @@ vec3 combineAtCanonical(const std::vector<GiReceiver>& receivers, const std::vec
     const float here = shiftsIn ? giTarget(c, r, kLobeDiffuse) : 0.0f;
     float jacobian = shiftsIn ? giJacobian(n.position, c.position, r.position, r.normal) : 0.0f;
     if (!rules.useJacobian && shiftsIn) jacobian = 1.0f;
-    if (!rules.unbiased) {
-      giStreamShifted(result, r, r.M, here, jacobian, uniform01(gen));
-      continue;
-    }
     const float there = r.targetPdf * giGeometryTerm(n.position, r.position, r.normal);
     const float hereArea = here * giGeometryTerm(c.position, r.position, r.normal);
     giStreamShifted(result, r, pairwiseNeighborWeight(r.M, N, there, cur.M, hereArea), here, jacobian,
@@ -245,10 +240,9 @@ vec3 combineAtCanonical(const std::vector<GiReceiver>& receivers, const std::vec
     }
     mCanonical += pairwiseCanonicalTerm(r.M, N, curThere, cur.M, curHere);
   }
-  const float mCur = rules.unbiased ? mCanonical : cur.M;
-  giReservoirStream(result, cur, cur.targetPdf, mCur * cur.targetPdf * cur.W, uniform01(gen));
+  giReservoirStream(result, cur, cur.targetPdf, mCanonical * cur.targetPdf * cur.W, uniform01(gen));
   result.M = cur.M + N;
-  giReservoirFinalize(result, rules.unbiased ? 1.0f : result.M);
+  giReservoirFinalize(result, 1.0f);
   if (!giReservoirValid(result)) return vec3(0.0f);
   return giContribution(c, result.position, result.normal, result.radiance, kLobeDiffuse) * result.W;
 }
@@ -320,23 +314,6 @@ TEST(SharedGi, TwoInputBalanceHeuristicReuseIsUnbiased) {
       EXPECT_FLOAT_EQ(pairwiseCanonicalTerm(3.0f, 3.0f, a, 1.0f, b) + pairwiseCanonicalStart(3.0f),
                       balanceHeuristic2(1.0f, b, 3.0f, a));
     }
-}
-
-// Every receiver sees the whole patch and no shift is rejected (rules off): the supports are
-// equal, so 1/M weights are unbiased too (the biased mode's bias comes only from differing
-// supports: occlusion, rejected shifts).
-TEST(SharedGi, OneOverMReuseIsUnbiasedWhenSupportsAgree) {
-  ShiftRules rules;
-  rules.unbiased = false;
-  rules.minDistance = 0.0f;
-  rules.minCosine = 0.0f;
-  rules.maxJacobian = 1e30f;
-  const glm::dvec3 exact = exactReflected(kReceivers[0]);
-  const Estimate e = runToy(kReceivers, rules, 400000, 23);
-  EXPECT_EQ(e.shiftsRejected, 0);
-  for (int ch = 0; ch < 3; ++ch) {
-    EXPECT_NEAR(e.mean[ch], exact[ch], 5.0 * e.se[ch] + 1e-5 * exact[ch]) << "channel " << ch;
-  }
 }
 
 // The control: the same reuse without the Jacobian in the neighbours' weights is measurably

@@ -82,7 +82,8 @@ bool giVisible(GiReceiver q, vec3 samplePosition) {
   return shadowVisible != 0u;
 }
 
-// pHat_q(y) in solid angle, times V_q(y) in unbiased mode (whose targets include visibility).
+// pHat_q(y) in solid angle, times V_q(y) in unbiased mode (whose targets include visibility;
+// the biased mode's ignore it and trace nothing).
 float giTargetReuse(GiReceiver q, GiReservoir r) {
   float t = giTarget(q, r, pc.lobes);
   if (t > 0.0 && pc.biasMode == kGiUnbiased && !giVisible(q, r.position)) return 0.0;

@@ -22,15 +22,17 @@ RT_CONST uint kGiSliceTemporal1 = 2u;
 RT_CONST uint kGiSliceSpatial = 3u;    // spatial output
 RT_CONST uint kGiReservoirSlices = 4u;
 
-// Random-stream names of the stages (rngInit's `pass` argument, hashed with --seed; distinct
-// from shared/rng.h's kSeed* so no two stages of a frame share a stream).
-RT_CONST uint kSeedGiInitial = 0x6172u;
+// Random-stream names of the reuse stages (rngInit's `pass` argument, hashed with --seed;
+// distinct from shared/rng.h's kSeed* so no two stages of a frame share a stream). Initial
+// sampling uses the indirect pass's kSeedIndirect: the two never run in one frame, and so GI's
+// initial samples are the path tracer's paths.
 RT_CONST uint kSeedGiTemporal = 0x6173u;
 RT_CONST uint kSeedGiSpatial = 0x6174u;
 
 // Bias mode of reservoir combination.
-RT_CONST uint kGiBiased = 0u;    // 1/M weights, targets without visibility (the shading ray tests it)
-RT_CONST uint kGiUnbiased = 1u;  // balance heuristic (temporal), pairwise MIS (spatial), targets with visibility
+// Both combine inputs by the balance heuristic (temporal) and pairwise MIS (spatial).
+RT_CONST uint kGiBiased = 0u;    // targets without visibility: no rays in reuse (the shading ray tests it)
+RT_CONST uint kGiUnbiased = 1u;  // targets with visibility: rays from each input's receiver
 
 RT_CONST uint kGiMaxSpatialNeighbors = 16u;
 

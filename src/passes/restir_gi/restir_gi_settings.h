@@ -33,8 +33,8 @@ struct RestirGiSettings {
   void visit(V& v) {
     using settings::Range;
     v(reuse, {"gi-reuse", "ReSTIR GI reuse of the first-bounce samples"}, settings::Choices<ReuseMode>(kReuseModeChoices));
-    v(bias, {"gi-bias", "ReSTIR GI combination: biased (1/M weights, no visibility in reuse) or unbiased (balance "
-                        "heuristic in temporal, pairwise MIS in spatial reuse, a visibility ray per target)"},
+    v(bias, {"gi-bias", "ReSTIR GI reuse (balance heuristic in temporal, pairwise MIS in spatial reuse): biased "
+                        "(targets without visibility, no rays) or unbiased (a visibility ray per target)"},
       settings::Choices<BiasMode>(kBiasModeChoices));
     v(temporalCap, {"gi-temporal-cap", "ReSTIR GI: history M is capped at this times the current M", "x M"},
       Range<float>{0.0f, 1e6f});
