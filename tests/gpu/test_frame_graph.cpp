@@ -23,8 +23,8 @@ TEST(FrameGraph, FramesListTheirPassesInRecordingOrder) {
   rs.height = 8;
   render::Renderer r(gpuContext(), s, rs);
   using Frame = render::Renderer::Frame;
-  EXPECT_EQ(names(r.frameGraph(Frame::Realtime)), (std::vector<std::string>{"tlas", "gbuffer", "direct lighting", "indirect", "restir gi",
-                                                                  "bilateral", "svgf", "composite"}));
+  EXPECT_EQ(names(r.frameGraph(Frame::Realtime)), (std::vector<std::string>{"tlas", "gbuffer", "direct lighting", "indirect",
+                                                                  "restir gi", "bilateral", "svgf", "composite"}));
   EXPECT_EQ(names(r.frameGraph(Frame::Reference)), (std::vector<std::string>{"tlas", "gbuffer", "reference"}));
   EXPECT_EQ(names(r.frameGraph(Frame::TraceOnly)), (std::vector<std::string>{"tlas", "gbuffer", "trace-only"}));
   for (Frame f : {Frame::Realtime, Frame::Reference, Frame::TraceOnly}) {
