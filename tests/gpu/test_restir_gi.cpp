@@ -325,8 +325,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // ---- Quality measurement (not run by default) -------------------------------------------------
 //
 // DISABLED_: a measurement, not a test; bench/gi_quality.sh runs it (at 1080p on the GPU machine).
-// For CornellBox and builtin:default, a still camera (frame `warmup`) and an orbiting one
-// (frame `moving` of --camera-path orbit), with the default settings (full BRDF, 3 reflections,
+// For CornellBox and builtin:default, a still camera and an orbiting one (frame warmup - 1 of
+// each; the orbit turns once in 720 frames), with the default settings (full BRDF, 3 reflections,
 // ReSTIR DI, pixel centres): the one-frame relMSE of the indirect AOV of restir-gi and of path
 // against the path tracer's indirect AOV averaged over `refFrames` frames of that frame's camera
 // and animation time, and, with --denoise svgf, the relMSE of SVGF's output with each input
@@ -367,7 +367,9 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       s = scene::loadScene("builtin:default");
     }
     const scene::Camera base = s.cameras.at(0);
-    const scene::CameraPath orbit = scene::CameraPath::orbit(base, s.bounds());
+    // A slow orbit (half a degree a frame, 15.5 degrees at frame 31): CornellBox's camera leaves
+    // the box's open side at --camera-path orbit's default speed (3 degrees a frame).
+    const scene::CameraPath orbit = scene::CameraPath::orbit(base, s.bounds(), 720.0f);
     for (const bool moving : {false, true}) {
       const uint32_t last = warmup - 1;
       auto cameraAt = [&](uint32_t f) { return moving ? orbit.at(base, float(f)) : base; };
