@@ -8,6 +8,7 @@
 #include "passes/denoise/denoise_settings.h"
 #include "passes/indirect/indirect_settings.h"
 #include "passes/restir/direct_lighting_settings.h"
+#include "passes/restir_gi/restir_gi_settings.h"
 #include "passes/trace_only/trace_only_settings.h"
 
 namespace restir::render {
@@ -31,6 +32,7 @@ struct RendererSettings {
   passes::TraceOnly traceOnly = passes::TraceOnly::Off;  // bare traces instead of lighting (bench limits)
   passes::DirectLightingSettings direct;
   passes::IndirectSettings indirect;  // paths of 2 .. indirect.bounces reflections (also the reference's bounces)
+  passes::RestirGiSettings restirGi;  // reuse of those paths' first bounce while indirect.mode is restir-gi
   passes::DenoiseSettings denoise;    // filter of the lighting image before composite
 
   bool operator==(const RendererSettings&) const = default;
@@ -57,6 +59,7 @@ struct RendererSettings {
       settings::Choices<passes::TraceOnly>(passes::kTraceOnlyChoices));
     v.group("direct", "Direct lighting (ReSTIR)", direct);
     v.group("indirect", "Indirect lighting", indirect);
+    v.group("restir-gi", "Indirect lighting (ReSTIR GI)", restirGi);
     v.group("denoise", "Denoise", denoise);
   }
 };

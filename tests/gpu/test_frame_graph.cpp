@@ -24,7 +24,7 @@ TEST(FrameGraph, FramesListTheirPassesInRecordingOrder) {
   render::Renderer r(gpuContext(), s, rs);
   using Frame = render::Renderer::Frame;
   EXPECT_EQ(names(r.frameGraph(Frame::Realtime)), (std::vector<std::string>{"tlas", "gbuffer", "direct lighting", "indirect",
-                                                                  "bilateral", "svgf", "composite"}));
+                                                                  "restir gi", "bilateral", "svgf", "composite"}));
   EXPECT_EQ(names(r.frameGraph(Frame::Reference)), (std::vector<std::string>{"tlas", "gbuffer", "reference"}));
   EXPECT_EQ(names(r.frameGraph(Frame::TraceOnly)), (std::vector<std::string>{"tlas", "gbuffer", "trace-only"}));
   for (Frame f : {Frame::Realtime, Frame::Reference, Frame::TraceOnly}) {
