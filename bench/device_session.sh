@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# One device-machine call (docs/performance.md): sets up the Vulkan loader from .gl/ if the machine
+# lacks it, then runs the named stages with the binaries carried in .gpu/, each under a time
+# limit so one slow stage cannot lose the others' results. The device tool returns at most 8
+# files, so each stage's results are packed: $OUT/<stage>.tar.gz, with summary.txt (the short
+# tables, printed last) and gpu.txt beside them.
+#
+#   usage: OUT=dir bench/device_session.sh STAGE...
+#   stages:
+#     ab            bench/device_ab.sh .gpu/restir-before .gpu/restir-headless (FRAMES=100)
+#     limits        bench --trace-limits on builtin:default and many-lights 1M / 3.4M
+#     frame         bench of the full frame: builtin:default with --indirect path / restir-gi,
+#                   with and without SVGF, and many-lights 1M with restir-gi
+#     quality:LIST  bench/quality_bench.sh --scenes LIST at 1920x1080 (--pack)
+#     gi            bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests
+#   env: SHARED (default .gpu/shared): the folder holding scenes/ (CornellBox, ManyLightsRoom).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+FINAL=${OUT:-out/device}
+OUT=$(mktemp -d /tmp/device_session.XXXX)
+SHARED=${SHARED:-$PWD/.gpu/shared}
+export RESTIR_SHARED_DIR=$SHARED SHARED
+mkdir -p "$OUT"
+if ! ldconfig -p | grep -q libvulkan.so.1; then
+  for f in .gl/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+fi
+if [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
+  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+fi
+BIN=.gpu/restir-headless
+nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader > "$OUT/gpu.txt" 2>&1 || true
+git rev-parse --short HEAD > "$OUT/commit.txt" 2>/dev/null || true
+SUMMARY="$OUT/summary.txt"
+: > "$SUMMARY"
+
+bench_line() {  # name, json: total and per-pass medians
+  python3 - "$1" "$2" >> "$SUMMARY" <<'PY'
+import json, sys
+name, path = sys.argv[1], sys.argv[2]
+try:
+    j = json.load(open(path))
+except Exception as e:
+    print(f"{name}: no result ({e})"); sys.exit()
+p = j["passes"]
+parts = " ".join(f"{k} {v['median_ms']:.3f}" for k, v in p.items() if v.get("median_ms") is not None)
+lim = j["meta"].get("trace_limits")
+extra = "" if not lim else " | " + " ".join(f"{k} {v['grays_per_s']:.2f} Grays/s ({v['median_ms']:.3f} ms)" for k, v in lim.items())
+mem = j["meta"].get("memory", {}).get("frame_resources_bytes")
+mem = f" | frame resources {mem / 2**20:.0f} MiB" if mem else ""
+print(f"{name}: total {j['total_median_ms']:.3f} ms | {parts}{extra}{mem}")
+PY
+}
+
+for stage in "$@"; do
+  echo "== $stage $(date +%T)" | tee -a "$SUMMARY"
+  case $stage in
+    ab)
+      mkdir -p "$OUT/ab"
+      OUT="$OUT/ab" FRAMES=100 timeout 300 bench/device_ab.sh .gpu/restir-before "$BIN" > "$OUT/ab/table.txt" 2>&1
+      cat "$OUT/ab/table.txt" >> "$SUMMARY" ;;
+    limits)
+      mkdir -p "$OUT/limits"
+      for c in "default|--scene builtin:default" "ml1m|--scene builtin:many-lights --lights 1000000" \
+               "ml3m|--scene builtin:many-lights --lights 3400000"; do
+        n=${c%%|*}; args=${c#*|}
+        timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 100 --warmup 20 --trace-limits --quiet \
+          --json "$OUT/limits/$n.json" $args > "$OUT/limits/$n.log" 2>&1
+        bench_line "limits $n" "$OUT/limits/$n.json"
+      done ;;
+    frame)
+      mkdir -p "$OUT/frame"
+      for c in "default_path|--scene builtin:default --indirect path" \
+               "default_gi|--scene builtin:default --indirect restir-gi" \
+               "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
+               "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
+               "ml1m_gi|--scene builtin:many-lights --lights 1000000 --indirect restir-gi" \
+               "small_default|--scene builtin:small-lights"; do
+        n=${c%%|*}; args=${c#*|}
+        timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet \
+          --json "$OUT/frame/$n.json" $args > "$OUT/frame/$n.log" 2>&1
+        bench_line "frame $n" "$OUT/frame/$n.json"
+      done ;;
+    quality:*)
+      list=${stage#quality:}
+      timeout 560 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes "$list" --out "$OUT/quality_${list//,/_}" \
+        --work /tmp/quality_work > "$OUT/quality_${list//,/_}.log" 2>&1
+      mv "$OUT/quality_${list//,/_}.log" "$OUT/quality_${list//,/_}/" 2>/dev/null
+      tail -n 40 "$OUT/quality_${list//,/_}/quality_${list//,/_}.log" >> "$SUMMARY" ;;
+    gi)
+      timeout 560 bench/gi_quality.sh --bin "$BIN" --tests .gpu/restir_gpu_tests --size 1920x1080 --out "$OUT/gi" \
+        > "$OUT/gi.log" 2>&1
+      mv "$OUT/gi.log" "$OUT/gi/" 2>/dev/null
+      tail -n 20 "$OUT/gi/gi.log" >> "$SUMMARY" ;;
+    *) echo "unknown stage $stage" >> "$SUMMARY" ;;
+  esac
+done
+mkdir -p "$FINAL"
+for d in "$OUT"/*/; do
+  [ -d "$d" ] && tar -C "$OUT" -czf "$FINAL/$(basename "$d").tar.gz" "$(basename "$d")"
+done
+cp "$OUT"/*.txt "$FINAL"/ 2>/dev/null
+cat "$FINAL/gpu.txt"
+cat "$SUMMARY"
