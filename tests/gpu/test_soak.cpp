@@ -74,7 +74,7 @@ TEST(Soak, ThousandsOfMovingFramesWithEveryPassStayFiniteInConstantMemory) {
   settings.jitter = true;
   settings.direct.mode = passes::DirectMode::Restir;
   settings.direct.reuse = passes::ReuseMode::Spatiotemporal;
-  settings.indirect.enabled = true;
+  settings.indirect.mode = passes::IndirectMode::Path;
   settings.indirect.bounces = 3;
   settings.denoise.mode = passes::DenoiseMode::Svgf;
   settings.accumulate = true;

@@ -65,7 +65,13 @@ std::vector<Configuration> configurations() {
     s.direct.spatialFeedback = true;
     s.direct.lightTiles = passes::LightTiles::On;
   });
-  add("indirect off", [](render::RendererSettings& s) { s.indirect.enabled = false; });
+  add("indirect off", [](render::RendererSettings& s) { s.indirect.mode = passes::IndirectMode::Off; });
+  add("restir gi", [](render::RendererSettings& s) { s.indirect.mode = passes::IndirectMode::RestirGi; });
+  add("restir gi biased + svgf", [](render::RendererSettings& s) {
+    s.indirect.mode = passes::IndirectMode::RestirGi;
+    s.restirGi.bias = passes::BiasMode::Biased;
+    s.denoise.mode = passes::DenoiseMode::Svgf;
+  });
   add("bilateral", [](render::RendererSettings& s) { s.denoise.mode = passes::DenoiseMode::Bilateral; });
   add("svgf + accumulate", [](render::RendererSettings& s) {
     s.denoise.mode = passes::DenoiseMode::Svgf;
