@@ -20,11 +20,13 @@ float sourceLightPdfFor(uint source, uint index) {
 // Probability that this pass's source distribution picks light `index`.
 float sourceLightPdf(uint index) { return sourceLightPdfFor(pc.source, index); }
 
-// One light from the source distribution (two random numbers).
+// One light from the source distribution (two random numbers). The bucket takes 32 random bits
+// (rng.h uniformIndex): with a 24-bit float, millions of lights would be chosen with
+// probabilities up to count / 2^24 off their table's (20 % at 3.4M), biasing the estimate.
 uint sampleSourceLight(inout Rng rng) {
-  float u0 = rngNext(rng);
+  uint bits = rngNextUint(rng);
   float u1 = rngNext(rng);
-  uint bucket = aliasBucket(u0, pc.lightCount);
+  uint bucket = uniformIndex(bits, pc.lightCount);
   return pc.source == kSourcePower ? aliasResolve(bucket, uAlias.entries[bucket], u1) : bucket;
 }
 

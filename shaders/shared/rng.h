@@ -36,13 +36,30 @@ RT_FN Rng rngInit(uvec2 pixel, uint frame, uint pass) {
   return r;
 }
 
-// Uniform float in [0, 1): 24 random bits.
-RT_FN float rngNext(RT_INOUT(Rng) r) {
+// The next 32 random bits of the stream.
+RT_FN uint rngNextUint(RT_INOUT(Rng) r) {
   r.state = r.state * 747796405u + 2891336453u;
   uint word = ((r.state >> ((r.state >> 28u) + 4u)) ^ r.state) * 277803737u;
-  word = (word >> 22u) ^ word;
-  return float(word >> 8u) * (1.0f / 16777216.0f);
+  return (word >> 22u) ^ word;
 }
+
+// Uniform float in [0, 1): the top 24 of the next 32 bits (a float holds no more).
+RT_FN float rngNext(RT_INOUT(Rng) r) { return float(rngNextUint(r) >> 8u) * (1.0f / 16777216.0f); }
+
+// floor(a x b / 2^32), the high word of the 64-bit product, from 16-bit halves (GLSL without
+// 64-bit integers, C++ alike).
+RT_FN uint mulHi32(uint a, uint b) {
+  uint aLo = a & 0xffffu, aHi = a >> 16u, bLo = b & 0xffffu, bHi = b >> 16u;
+  uint lolo = aLo * bLo, lohi = aLo * bHi, hilo = aHi * bLo;
+  uint middle = (lolo >> 16u) + (lohi & 0xffffu) + (hilo & 0xffffu);
+  return aHi * bHi + (lohi >> 16u) + (hilo >> 16u) + (middle >> 16u);
+}
+
+// A uniform index in [0, count) from 32 random bits: floor(bits x count / 2^32). Every index
+// gets floor or ceil of 2^32 / count of the bit patterns, so the relative error of its
+// probability is below count / 2^32 (0.08 % at 3.4M lights); a 24-bit float would give
+// count / 2^24 (20 % at 3.4M).
+RT_FN uint uniformIndex(uint bits, uint count) { return mulHi32(bits, count); }
 
 RT_END_NAMESPACE
 #endif

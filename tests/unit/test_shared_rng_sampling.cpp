@@ -107,6 +107,43 @@ TEST(SharedRng, StreamsOfARowAreDistinct) {
   EXPECT_EQ(std::adjacent_find(states.begin(), states.end()), states.end());
 }
 
+TEST(SharedRng, MulHi32IsTheHighWordOfThe64BitProduct) {
+  std::mt19937 gen(7);
+  const uint32_t edge[] = {0u, 1u, 0xffffu, 0x10000u, 0x7fffffffu, 0x80000000u, 0xfffffffeu, 0xffffffffu};
+  for (uint32_t a : edge) {
+    for (uint32_t b : edge) EXPECT_EQ(mulHi32(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " x " << b;
+  }
+  for (int i = 0; i < 100000; ++i) {
+    const uint32_t a = gen(), b = gen();
+    ASSERT_EQ(mulHi32(a, b), uint32_t((uint64_t(a) * b) >> 32)) << a << " x " << b;
+  }
+}
+
+// Every index of [0, count) gets floor or ceil of 2^32 / count bit patterns: the index drawn
+// from bits b is floor(b count / 2^32), so index i takes b in [ceil(i 2^32 / count),
+// ceil((i + 1) 2^32 / count)). Checked at the paper's largest light count, where a 24-bit float
+// gives buckets of 4 or 5 patterns (a 25 % difference in probability).
+TEST(SharedRng, UniformIndexGivesEveryIndexTheSameShareOfBitPatterns) {
+  for (const uint32_t count : {1u, 3u, 7u, 1000u, 3400000u, 0x80000001u, 0xffffffffu}) {
+    const uint64_t floorShare = (uint64_t(1) << 32) / count;
+    for (const uint32_t i : {0u, 1u, count / 2u, count - 1u}) {
+      if (i >= count) continue;
+      const uint64_t first = ((uint64_t(i) << 32) + count - 1) / count;
+      const uint64_t end = ((uint64_t(i + 1) << 32) + count - 1) / count;
+      EXPECT_EQ(uniformIndex(uint32_t(first), count), i) << count;
+      if (first > 0) {
+        EXPECT_EQ(uniformIndex(uint32_t(first - 1), count), i - 1) << count;
+      }
+      if (end <= 0xffffffffull) {
+        EXPECT_EQ(uniformIndex(uint32_t(end), count), i + 1) << count;
+      }
+      EXPECT_EQ(uniformIndex(uint32_t(end - 1), count), i) << count;
+      EXPECT_GE(end - first, floorShare) << count;
+      EXPECT_LE(end - first, floorShare + 1) << count;
+    }
+  }
+}
+
 TEST(SharedSampling, OrthonormalBasisIsOrthonormalAndRightHanded) {
   std::mt19937 gen(3);
   std::normal_distribution<float> g;
