@@ -260,6 +260,7 @@ RgbImage loadExr(const std::string& path) {
     if (ParseEXRHeaderFromFile(&header, &version, path.c_str(), &message) != TINYEXR_SUCCESS) {
       const std::string detail = oneLine(message ? message : "unknown error");
       if (message) FreeEXRErrorMessage(message);
+      FreeEXRHeader(&header);  // a header that failed late holds what was parsed (LeakSanitizer)
       fail(path, "invalid OpenEXR header (" + detail + ")");
     }
     const int64_t w = int64_t(header.data_window.max_x) - header.data_window.min_x + 1;

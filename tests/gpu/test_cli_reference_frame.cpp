@@ -154,7 +154,7 @@ TEST(CliReferenceFrame, CompareJsonHoldsTheWorstPixelStatistics) {
 }
 
 TEST(CliReferenceFrame, FreezeFrameOutOfRangeIsOneLine) {
-  const RunResult r = run("render --freeze-frame -1 --out /tmp/x.png");
+  const RunResult r = run("render --freeze-frame -2 --out /tmp/x.png");  // -1 is "off"
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_EQ(lineCount(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("--freeze-frame"), std::string::npos) << r.output;

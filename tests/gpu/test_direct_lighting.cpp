@@ -601,8 +601,8 @@ class DirectOrdering : public GpuTest {};
 // unbiased: each must be at least 10 % below the previous, in the mean and in every run.
 // Measured (lavapipe): uniform ~50, power ~5, RIS 0.23, temporal 0.085, spatiotemporal 0.063.
 //
-// The spatial radius is the default 32 px scaled to this image as it stands at 1920 px
-// (32 x 256 / 1920 = 4.3 px, 1.7 % of the width): the unscaled 32 px is 1/8 of this image, a
+// The spatial radius is the default, 32 px scaled to this image as it stands at 1920 px
+// (32 x 256 / 1920 = 4.3 px, 1.7 % of the width): an unscaled 32 px is 1/8 of this image, a
 // good part of the room, and there the neighbours' lighting differs so much that spatial reuse
 // does not beat temporal reuse on this scene at 4, 8 or 16 frames (measured with pairwise MIS
 // and with the 1/M weights before it: docs/restir.md, "Measured").
@@ -619,7 +619,7 @@ TEST_F(DirectOrdering, ErrorDecreasesFromUniformToSpatiotemporalReuse) {
   for (const ModeCase& m : modes) {
     std::vector<double> errs;
     render::RendererSettings rs = settingsFor(W, H, m, false);
-    rs.direct.spatialRadius = 32.0f * float(W) / 1920.0f;
+    EXPECT_FLOAT_EQ(rs.direct.spatialRadiusPixels(W), 32.0f * float(W) / 1920.0f);
     const bool history = m.mode == DirectMode::Restir;
     for (uint32_t rep = 0; rep < R; ++rep) {
       ImageF last;
@@ -820,7 +820,7 @@ TEST_F(DirectShadowBias, BiasedLosesEnergyOnlyNearTheShadowEdge) {
               [&](const render::Renderer& r, uint32_t) { unbiased = r.readback(Aov::Direct); });
   // Ground metres per pixel: the camera at z = 5 sees 5 m across the ground (tan(fov / 2) = 0.5).
   const double metresPerPixel = 5.0 / W;
-  const double nearBand = (rsBiased.direct.spatialRadius + 2.0) * metresPerPixel;
+  const double nearBand = (rsBiased.direct.spatialRadiusPixels(W) + 2.0) * metresPerPixel;
   const DCamera dc(sc.cam, W, H);
   double nearA = 0, nearB = 0, allA = 0, allB = 0;
   size_t nearCount = 0, farCount = 0;

@@ -40,7 +40,11 @@ ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, vec4 
   // moved along the view direction; the relative tolerance absorbs moderate speeds.)
   float expectedDepth = cameraLinearDepth(uFrame.prevCamera, position);
   if (!(expectedDepth > 0.0)) return t;
-  vec2 prevPos = vec2(pixel) + vec2(0.5) + uFrame.jitter + motion.xy;
+  // The history holds pixel areas (texel q covers q + [0, 1)^2), so the lookup is where this
+  // pixel's centre was: the motion vector is measured from the jittered sample, but over a
+  // fraction of a pixel the motion field is smooth, so centre + motion (not sample + motion,
+  // which would resample the history at a random sub-pixel offset every frame and blur it).
+  vec2 prevPos = vec2(pixel) + vec2(0.5) + motion.xy;
   vec2 f = prevPos - vec2(0.5);
   ivec2 base = ivec2(floor(f));
   vec2 frac = f - vec2(base);

@@ -133,7 +133,7 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
   c.depthThreshold = s.depthThreshold;
   c.normalThresholdCos = std::cos(glm::radians(s.normalThresholdDegrees));
   c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kMaxSpatialNeighbors);
-  c.spatialRadius = s.spatialRadius;
+  c.spatialRadius = s.spatialRadiusPixels(m_resources.width());
   c.neighborPattern = s.neighborPattern == NeighborPattern::Spiral ? shared::kNeighborPatternSpiral
                                                                   : shared::kNeighborPatternRandom;
   c.disocclusionNeighbors = s.temporal() ? std::min(s.disocclusionNeighbors, shared::kMaxSpatialNeighbors) : 0u;

@@ -56,7 +56,8 @@ struct DirectLightingSettings {
   float depthThreshold = 0.1f;              // relative depth difference for reuse (0.1 = 10 %)
   float normalThresholdDegrees = 25.0f;     // normal difference for reuse
   uint32_t spatialNeighbors = 5;            // k, at most kMaxSpatialNeighbors
-  float spatialRadius = 32.0f;              // pixels
+  // Radius of the neighbour disk in pixels; 0 = scaled with the image (spatialRadiusPixels).
+  float spatialRadius = 0.0f;
   uint32_t spatialIterations = 1;
   bool spatialFeedback = false;             // feed the spatial output into next frame's history
   // Spatial neighbour offsets: a golden-angle spiral rotated per pixel and frame (stratified over
@@ -111,7 +112,10 @@ struct DirectLightingSettings {
       Range<float>{0.0f, 180.0f});
     v(spatialNeighbors, {"spatial-neighbors", "Spatial reuse: neighbours per iteration (k)"},
       Range<uint32_t>{0, shared::kMaxSpatialNeighbors});
-    v(spatialRadius, {"spatial-radius", "Spatial reuse: radius of the neighbour disk", "px"}, Range<float>{0.0f, 4096.0f});
+    v(spatialRadius, {"spatial-radius", "Spatial reuse: radius of the neighbour disk; 0 = 32 px at 1920 px wide, "
+                                        "scaled with the image width, at least 2 px",
+                      "px"},
+      Range<float>{0.0f, 4096.0f});
     v(spatialIterations, {"spatial-iterations", "Spatial reuse: iterations"}, Range<uint32_t>{1, kMaxSpatialIterations});
     v(spatialFeedback, {"spatial-feedback", "Feed the spatial output into next frame's temporal history"});
     v(neighborPattern, {"spatial-pattern", "Spatial neighbours on a per-pixel rotated golden-angle spiral, or "
@@ -152,6 +156,17 @@ struct DirectLightingSettings {
   bool useLightTiles(uint32_t lightCount) const {
     if (lightTiles == LightTiles::Auto) return lightCount > lightTileCount * lightTileSize;
     return lightTiles == LightTiles::On;
+  }
+
+  // The disk the neighbours come from, in pixels of a `width`-wide image. The default keeps it
+  // the same part of the image at every resolution: 32 px at 1920 (RTXDI's and the paper's
+  // 1080p radius, 1.7 % of the width), 4.3 px at 256, never below 2 px. A fixed 32 px is an
+  // eighth of a 256 px image, and there neighbours whose lighting differs from the pixel's
+  // raised the error above temporal reuse alone (docs/restir.md).
+  static constexpr float kReferenceRadius = 32.0f, kReferenceWidth = 1920.0f, kMinAutoRadius = 2.0f;
+  float spatialRadiusPixels(uint32_t width) const {
+    if (spatialRadius > 0.0f) return spatialRadius;
+    return std::max(kMinAutoRadius, kReferenceRadius * float(width) / kReferenceWidth);
   }
 
   bool temporal() const {
