@@ -3,7 +3,7 @@
 // draws lights (ReSTIR's and the path tracers'). The includer declares the alias buffer as
 // `uAlias` (entries[], shared/alias_table.h), push constants `pc` with `source`
 // (kSourceUniform / kSourcePower, restir_io.h), `lightCount` and `lobes` (kLobe*), and includes
-// glsl/scene_access.glsl first (sampleTexture).
+// glsl/scene_access.glsl first (sampleTexture, the environment map).
 #ifndef RESTIR_LIGHT_SOURCE_GLSL
 #define RESTIR_LIGHT_SOURCE_GLSL
 #include "shared/alias_table.h"
@@ -20,6 +20,34 @@ float sourceLightPdfFor(uint source, uint index) {
 // Probability that this pass's source distribution picks light `index`.
 float sourceLightPdf(uint index) { return sourceLightPdfFor(pc.source, index); }
 
+// Map coordinates of an environment direction drawn from the map's alias table, uniform in solid
+// angle within the drawn texel (docs/environment.md, "Drawing a direction"): five random numbers.
+// Its density is environmentDensityAtUv.
+vec2 sampleEnvironmentUv(inout Rng rng) {
+  EnvironmentMapInfo e = uEnvironment.info;
+  vec2 uBucket = vec2(rngNext(rng), rngNext(rng));
+  float uAlias = rngNext(rng);
+  vec2 uTexel = vec2(rngNext(rng), rngNext(rng));
+  uint bucket = environmentAliasBucket(e, uBucket);
+  uint texel = aliasResolve(bucket, uEnvironmentAlias.entries[bucket], uAlias);
+  return environmentUvInTexel(e, texel, uTexel);
+}
+
+// The two numbers that place a sample on light l (lightPointFromRandom, stored in reservoirs):
+// two uniform random numbers, or for the environment the map coordinates drawn by its table.
+vec2 sampleLightUv(LightRecord l, inout Rng rng) {
+  if (l.type == kLightEnvironment) return sampleEnvironmentUv(rng);
+  return vec2(rngNext(rng), rngNext(rng));
+}
+
+// The density of sample uv of light l chosen with probability pLight, in the light's own measure
+// (shared/lights.h lightPointPdf): area for triangles, pLight for the delta lights, and for the
+// environment pLight x the map's solid-angle density at uv. The RIS weight of a candidate.
+float lightSampleDensity(LightRecord l, float pLight, vec2 uv) {
+  if (l.type == kLightEnvironment) return pLight * environmentDensityAtUv(uv);
+  return lightPointPdf(l, pLight);
+}
+
 // One light from the source distribution (two random numbers).
 uint sampleSourceLight(inout Rng rng) {
   float u0 = rngNext(rng);
@@ -29,11 +57,14 @@ uint sampleSourceLight(inout Rng rng) {
 }
 
 // Solid-angle density with which source distribution `source` produces a point of light
-// `index` (record l) seen at distance dist with |cos| lightCosine at the light: the area density
-// converted for triangles, the environment's own (per steradian), 0 for the delta lights. The
-// light-sampling side and the BRDF-hit side of every MIS weight use it.
-float sourceSolidAnglePdf(uint source, uint index, LightRecord l, float dist, float lightCosine) {
-  float p = lightPointPdf(l, sourceLightPdfFor(source, index));
+// `index` (record l) seen at distance dist with |cos| lightCosine at the light, in direction wi
+// (unit, towards the light): the area density converted for triangles, the environment's own
+// (per steradian, the map's density of wi), 0 for the delta lights. The light-sampling side and
+// the BRDF-hit side of every MIS weight use it.
+float sourceSolidAnglePdf(uint source, uint index, LightRecord l, float dist, float lightCosine, vec3 wi) {
+  float pLight = sourceLightPdfFor(source, index);
+  if (l.type == kLightEnvironment) return pLight * environmentDensity(wi);
+  float p = lightPointPdf(l, pLight);
   if (l.type == kLightTriangle) return areaToSolidAngle(p, dist, lightCosine);
   return lightIsDelta(l) ? 0.0 : p;
 }
@@ -65,6 +96,7 @@ LightEval evaluateLightAt(vec3 position, vec3 geoNormal, ShadingSurface shading,
   LightPoint lp = lightPointFromRandom(l, uv);
   vec3 emission = l.emission;
   if (l.type == kLightTriangle && l.emissiveTexture >= 0) emission *= sampleTexture(l.emissiveTexture, lp.texcoord).xyz;
+  if (l.type == kLightEnvironment) emission = environmentRadianceAtUv(uv);
   vec3 incident = lightIncident(l, lp, emission, position, e.wi, e.dist);
   if (l.type == kLightTriangle) e.lightCosine = abs(dot(lp.normal, e.wi));
   float cosX = dot(shading.normal, e.wi);

@@ -108,11 +108,12 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
   float invM = 1.0 / float(pc.candidates);
   for (uint i = 0u; i < pc.candidates; ++i) {
     uint light = sampleSourceLight(rng);
-    vec2 uv = vec2(rngNext(rng), rngNext(rng));
+    vec2 uv = sampleLightUv(uLights.lights[light], rng);
     float u = rngNext(rng);
     LightEval e = evaluateLightSample(v, light, uv);
     // w_i = (1/M) pHat(x_i) / p(x_i), p in the light's own measure (shared/reservoir.h).
-    risStreamCandidate(r, light, uv, e.targetPdf, lightPointPdf(uLights.lights[light], sourceLightPdf(light)), invM, u);
+    float p = lightSampleDensity(uLights.lights[light], sourceLightPdf(light), uv);
+    risStreamCandidate(r, light, uv, e.targetPdf, p, invM, u);
   }
   reservoirFinalize(r, 1.0);
   if (!reservoirValid(r)) return vec3(0.0);
@@ -123,7 +124,7 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
   float misWeight = 1.0;
   LightRecord l = uLights.lights[chosen];
   if (!lightIsDelta(l)) {
-    float pSource = sourceSolidAnglePdf(pc.source, chosen, l, e.dist, e.lightCosine);
+    float pSource = sourceSolidAnglePdf(pc.source, chosen, l, e.dist, e.lightCosine, e.wi);
     misWeight = powerHeuristic(pSource, bsdfPdf(v.shading, v.viewDir, e.wi, pc.lobes));
   }
   return e.contribution * (W * misWeight);
@@ -137,17 +138,18 @@ vec3 nextEventEstimate(PathVertex v, inout Rng rng) {
 // `boost` multiplies the light density (the direct pass's misLightBoost; 1 for this pass's NEE).
 float emissionWeightFor(uint source, float boost, uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
   if (lightIndex == kNoEmitter || pc.lightCount == 0u) return 1.0;
-  float pSource = sourceSolidAnglePdf(source, lightIndex, uLights.lights[lightIndex], dist, cosY);
+  float pSource = sourceSolidAnglePdf(source, lightIndex, uLights.lights[lightIndex], dist, cosY, /* wi = */ vec3(0.0));
   return powerHeuristic(bsdfPdfValue, boost * pSource);
 }
 float emissionWeight(uint lightIndex, float bsdfPdfValue, float dist, float cosY) {
   return emissionWeightFor(pc.source, 1.0, lightIndex, bsdfPdfValue, dist, cosY);
 }
 
-// The same for a BRDF ray that escaped to the environment (its density is per steradian).
-float environmentWeightFor(uint source, float boost, float bsdfPdfValue) {
+// The same for a BRDF ray that escaped to the environment in direction wi (its density is per
+// steradian: the map's density of that direction).
+float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi) {
   uint env = pc.environmentLight;
-  return powerHeuristic(bsdfPdfValue, boost * sourceSolidAnglePdf(source, env, uLights.lights[env], 0.0, 1.0));
+  return powerHeuristic(bsdfPdfValue, boost * sourceSolidAnglePdf(source, env, uLights.lights[env], 0.0, 1.0, wi));
 }
 
 // The radiance a path starting at vertex x_1 = v (the primary hit) brings back towards
@@ -181,9 +183,11 @@ vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneRe
     if (!traceBounce(v, bs.wi)) {
       // Escaped: the environment's radiance, MIS-weighted against its next-event estimate.
       if (pc.environmentLight != kInvalidLight) {
-        vec3 le = throughput * uLights.lights[pc.environmentLight].emission;
-        if (depth >= firstCounted) radiance += clampContribution(le * environmentWeightFor(pc.source, 1.0, bs.pdf));
-        if (depth == 1u && misDirect) oneReflection = le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf);
+        vec3 le = throughput * environmentRadiance(bs.wi);
+        if (depth >= firstCounted) radiance += clampContribution(le * environmentWeightFor(pc.source, 1.0, bs.pdf, bs.wi));
+        if (depth == 1u && misDirect) {
+          oneReflection = le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi);
+        }
       }
       break;
     }

@@ -1,5 +1,6 @@
-// GLSL-only: descriptor set kSetScene (geometry, materials, textures, lights: shared/bindings.h)
-// and hit reconstruction from a visibility record.
+// GLSL-only: descriptor set kSetScene (geometry, materials, textures, lights, environment map:
+// shared/bindings.h), the environment's radiance and density by direction, and hit
+// reconstruction from a visibility record.
 // Included by every shader that reads scene data. Compute shaders define RESTIR_COMPUTE
 // first: they see everything but the TLAS (tracing is for ray-tracing stages only).
 #ifndef RESTIR_SCENE_ACCESS_GLSL
@@ -13,6 +14,7 @@
 
 #include "shared/alias_table.h"
 #include "shared/bindings.h"
+#include "shared/environment.h"
 #include "shared/lights.h"
 #include "shared/scene_types.h"
 #include "passes/gbuffer/gbuffer_io.h"
@@ -26,6 +28,9 @@ layout(set = kSetScene, binding = kSceneBindingMaterials, scalar) readonly buffe
 layout(set = kSetScene, binding = kSceneBindingLights, scalar) readonly buffer LightBuffer { LightRecord lights[]; } uLights;
 layout(set = kSetScene, binding = kSceneBindingLightAlias, scalar) readonly buffer AliasBuffer { AliasEntry entries[]; } uAlias;
 layout(set = kSetScene, binding = kSceneBindingEmitters, scalar) readonly buffer EmitterBuffer { uint e[]; } uEmitters;
+layout(set = kSetScene, binding = kSceneBindingEnvironmentMap) uniform sampler2D uEnvironmentMap;
+layout(set = kSetScene, binding = kSceneBindingEnvironmentAlias, scalar) readonly buffer EnvironmentAliasBuffer { AliasEntry entries[]; } uEnvironmentAlias;
+layout(set = kSetScene, binding = kSceneBindingEnvironmentInfo, scalar) readonly buffer EnvironmentInfoBuffer { EnvironmentMapInfo info; } uEnvironment;
 layout(set = kSetScene, binding = kSceneBindingTextures) uniform sampler2D uTextures[];
 
 layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer VertexRef { Vertex v[]; };
@@ -33,6 +38,31 @@ layout(buffer_reference, scalar, buffer_reference_align = 4) readonly buffer Ind
 
 vec4 sampleTexture(int index, vec2 uv) {
   return textureLod(uTextures[nonuniformEXT(index)], uv, 0.0);
+}
+
+// ---- The environment map (docs/environment.md) -------------------------------------------------
+
+// Radiance (intensity x the bilinearly filtered map) at map coordinates uv: the sampler's
+// linear filter with u repeating and v clamped is environmentBilinearTaps' lookup.
+vec3 environmentRadianceAtUv(vec2 uv) {
+  return textureLod(uEnvironmentMap, uv, 0.0).xyz * uEnvironment.info.intensity;
+}
+
+// Radiance arriving from world direction `direction` (towards the sky; need not be unit length).
+vec3 environmentRadiance(vec3 direction) {
+  return environmentRadianceAtUv(environmentUvFromDirection(uEnvironment.info, direction));
+}
+
+// The solid-angle density (1/sr) with which the map's alias table draws map coordinates uv:
+// P_i / Omega_i of the texel holding uv (0 for texels never drawn and for a black map).
+float environmentDensityAtUv(vec2 uv) {
+  uint texel = environmentTexelFromUv(uEnvironment.info, uv);
+  return environmentPdfFromTexel(uEnvironment.info, texel, uEnvironmentAlias.entries[texel].pdf);
+}
+
+// The same density for a world direction (what a BRDF ray that escapes sees, for MIS).
+float environmentDensity(vec3 direction) {
+  return environmentDensityAtUv(environmentUvFromDirection(uEnvironment.info, direction));
 }
 
 struct TriangleVertices {

@@ -22,7 +22,11 @@ RT_CONST uint kSceneBindingMaterials = 3u;   // Material[]
 RT_CONST uint kSceneBindingLights = 4u;      // LightRecord[] (emissive triangles, punctual lights, environment)
 RT_CONST uint kSceneBindingLightAlias = 5u;  // AliasEntry[]: power-proportional light choice (1 dummy entry when empty)
 RT_CONST uint kSceneBindingEmitters = 6u;    // uint[]: hit triangle -> light index (render/gpu_lights.h)
-RT_CONST uint kSceneBindingTextures = 7u;    // sampler2D[] (bindless, variable count: the last binding)
+RT_CONST uint kSceneBindingEnvironmentMap = 7u;    // sampler2D: the environment map's radiance (RGBA32F,
+                                                   // linear filtering, u repeats, v clamps; 1x1 black: none)
+RT_CONST uint kSceneBindingEnvironmentAlias = 8u;  // AliasEntry[]: one per map texel (1 dummy entry when black)
+RT_CONST uint kSceneBindingEnvironmentInfo = 9u;   // EnvironmentMapInfo (shared/environment.h)
+RT_CONST uint kSceneBindingTextures = 10u;   // sampler2D[] (bindless, variable count: the last binding)
 
 // ---- Sets 1 and 2: the G-buffer (render/gbuffer.h), all targets rgba32f storage images -------------
 RT_CONST uint kGBufferBindingFrame = 0u;     // uniform FrameConstants
@@ -48,7 +52,8 @@ struct FrameConstants {
   vec2 resolution;        // pixels
   vec2 jitter;            // sub-pixel offset of this frame's primary rays, in [-0.5, 0.5)
   uint frameIndex;
-  vec3 environment;       // Scene::environment: the radiance primary rays that miss see
+  vec3 environmentBackground;  // scale of the environment radiance primary rays that miss see:
+                               // 1 (--environment-visible on) or 0 (off: black, lighting unchanged)
 };
 
 RT_END_NAMESPACE

@@ -1,10 +1,12 @@
 // Lights on the GPU: one record type for emissive triangles and KHR_lights_punctual point,
-// spot and directional lights and a constant environment, with the code that places a sample
-// on a light and evaluates what it delivers to a surface point. Densities (docs/restir.md, the
-// estimator's invariants): area measure on triangles, solid angle on the environment (its
-// "area" is the unit sphere of directions); punctual lights are deltas (the sample is the light).
+// spot and directional lights and the environment (an equirectangular map, shared/environment.h;
+// a constant one is a 1x1 map), with the code that places a sample on a light and evaluates what
+// it delivers to a surface point. Densities (docs/restir.md, the estimator's invariants): area
+// measure on triangles, solid angle on the environment (its "area" is the unit sphere of
+// directions); punctual lights are deltas (the sample is the light).
 #ifndef RESTIR_LIGHTS_H
 #define RESTIR_LIGHTS_H
+#include "environment.h"
 #include "sampling.h"
 
 RT_BEGIN_NAMESPACE
@@ -13,7 +15,7 @@ RT_CONST uint kLightTriangle = 0u;
 RT_CONST uint kLightPoint = 1u;
 RT_CONST uint kLightSpot = 2u;
 RT_CONST uint kLightDirectional = 3u;
-RT_CONST uint kLightEnvironment = 4u;  // constant radiance from every direction (--environment)
+RT_CONST uint kLightEnvironment = 4u;  // the environment map (--environment): radiance from every direction
 
 RT_CONST uint kInvalidLight = 0xFFFFFFFFu;
 
@@ -26,10 +28,11 @@ struct LightRecord {
   uint type;          // kLight*
   vec3 p1;            // triangle: vertex 1; spot, directional: unit direction the light travels
   float cosOuter;     // spot: cos(outerConeAngle)
-  vec3 p2;            // triangle: vertex 2
+  vec3 p2;            // triangle: vertex 2; environment: (cos, 0, sin) of the map's rotation about +Y
   float cosInner;     // spot: cos(innerConeAngle)
   vec3 emission;      // triangle: radiance Le (emissiveFactor x strength); point, spot: intensity
-                      // x colour (cd); directional: illuminance x colour (lx); environment: radiance
+                      // x colour (cd); directional: illuminance x colour (lx); environment: the
+                      // map's average radiance x intensity (its power; the map gives the radiance)
   float area;         // triangle: area (m^2)
   vec2 uv0;           // triangle: texture coordinates of the vertices (emissive texture)
   vec2 uv1;
@@ -42,7 +45,9 @@ struct LightRecord {
   uint pad2;
 };
 
-// A point on a light, chosen by two random numbers (stored in reservoirs as `uv`).
+// A point on a light, chosen by two numbers `uv` (stored in reservoirs): for triangles two
+// uniform random numbers, for the environment the map coordinates of the direction (drawn by the
+// map's alias table, glsl/light_source.glsl sampleLightUv).
 struct LightPoint {
   vec3 position;  // world space (directional, environment: kDirectionalDistance along the
                   // direction towards the light, relative to the receiver)
@@ -62,7 +67,9 @@ RT_FN LightPoint lightPointFromRandom(LightRecord l, vec2 u) {
   } else if (l.type == kLightDirectional) {
     p.position = -l.p1 * kDirectionalDistance;  // offset by the receiver in lightIncident
   } else if (l.type == kLightEnvironment) {
-    p.position = sampleUniformSphere(u) * kDirectionalDistance;  // likewise
+    // Map coordinates u, turned by the map's rotation (environmentWorldFromMap); likewise offset.
+    vec3 d = environmentMapDirectionFromUv(u);
+    p.position = vec3(l.p2.x * d.x + l.p2.z * d.z, d.y, -l.p2.z * d.x + l.p2.x * d.z) * kDirectionalDistance;
   } else {
     p.position = l.p0;
   }
@@ -122,8 +129,10 @@ RT_FN vec3 lightIncident(LightRecord l, LightPoint p, vec3 emission, vec3 x, RT_
 }
 
 // Density of the sample point given the light was chosen with probability pLight:
-// area measure (pLight / area) for triangles, solid angle (pLight / 4 pi) for the environment,
-// pLight for the delta lights.
+// area measure (pLight / area) for triangles, pLight for the delta lights. For the environment
+// pLight / 4 pi per steradian is the density of a constant (1x1) map only: a map's density
+// depends on the direction, pLight x environmentPdfFromTexel (glsl/light_source.glsl
+// lightSampleDensity, which every shader uses).
 RT_FN float lightPointPdf(LightRecord l, float pLight) {
   if (l.type == kLightTriangle) return pLight / max(l.area, 1e-20f);
   if (l.type == kLightEnvironment) return pLight * (1.0f / (4.0f * kPi));

@@ -16,7 +16,10 @@ namespace restir::app {
 struct SceneOptions {
   std::string scene = "builtin:default";
   uint32_t lights = 0;       // builtin:many-lights emissive triangle count (0 = the scene's default)
-  std::string environment;   // "" = none; "L" (grey) or "R,G,B": constant radiance from every direction
+  std::string environment;   // "" = none; "L" (grey) or "R,G,B" constant radiance, or an .hdr/.exr map
+  float environmentRotation = 0.0f;   // degrees about +Y, right-handed (docs/environment.md)
+  float environmentIntensity = 1.0f;  // multiplies the environment's radiance
+  bool environmentVisible = true;     // primary rays that miss see it (off: black background, same lighting)
   int32_t camera = -1;       // glTF camera index, -1 = the first camera or one framing the scene
   std::string cameraPath;    // a JSON keyframe file, "orbit", or "" (still)
   bool allowOutsideUris = false;  // the scene's buffer and image URIs may name files outside its folder
@@ -27,9 +30,20 @@ struct SceneOptions {
     v(scene, {"scene", "builtin:default|builtin:many-lights|builtin:plane or a .gltf/.glb file", {}, Apply::Reload});
     v(lights, {"lights", "builtin:many-lights: number of emissive triangles (0 = its default)", {}, Apply::Reload},
       settings::Range<uint32_t>{0, 100000000});
-    v(environment, {"environment", "Constant environment radiance from every direction: L (grey) or R,G,B; it lights "
-                                   "the scene (a light of its own) and is the background; empty = none",
+    v(environment, {"environment", "Environment: constant radiance L (grey) or R,G,B, or an equirectangular .hdr/.exr "
+                                   "map of radiance (+Y up); it lights the scene (a light of its own) and is the "
+                                   "background; empty = none",
                     {}, Apply::Reload});
+    v(environmentRotation, {"environment-rotation", "Turns the environment about +Y, right-handed (at 90 the map's "
+                                                    "centre column looks along -X)",
+                            "degrees", Apply::Reload},
+      settings::Range<float>{-360.0f, 360.0f});
+    v(environmentIntensity, {"environment-intensity", "Multiplies the environment's radiance (its light and background)",
+                             {}, Apply::Reload},
+      settings::Range<float>{0.0f, 1.0e6f});
+    v(environmentVisible, {"environment-visible", "Show the environment where primary rays miss (off: black background; "
+                                                  "it lights the scene either way)",
+                           {}, Apply::Reload});
     v(camera, {"camera", "glTF camera index (-1: the first camera, else one framing the scene)", {}, Apply::Reload},
       settings::Range<int32_t>{-1, 1 << 20});
     v(cameraPath, {"camera-path", "Camera motion: a JSON keyframe file, or 'orbit'; empty = still", {}, Apply::Reload});

@@ -1,7 +1,10 @@
 // Scene loading and settings shared by the front ends (see scene_setup.h).
 #include "app/scene_setup.h"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include <fmt/format.h>
@@ -31,9 +34,26 @@ glm::vec3 parseEnvironment(const std::string& text) {
   throw Error(fmt::format("--environment {}: give one value (grey) or three (R,G,B)", text), 2);
 }
 
+bool isEnvironmentMapPath(const std::string& text) {
+  if (text.size() < 4) return false;
+  std::string ext = text.substr(text.size() - 4);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".hdr" || ext == ".exr";
+}
+
 Setup loadSetup(const SceneOptions& options) {
   Setup setup;
-  const glm::vec3 environment = parseEnvironment(options.environment);  // bad values fail before the load
+  // Bad values and unreadable maps fail before the scene loads.
+  const bool mapFile = isEnvironmentMapPath(options.environment);
+  const glm::vec3 environment = mapFile ? glm::vec3(0.0f) : parseEnvironment(options.environment);
+  std::shared_ptr<scene::EnvironmentMap> map;
+  if (mapFile) {
+    map = std::make_shared<scene::EnvironmentMap>(scene::loadEnvironmentMap(options.environment));
+    map->setRotationDegrees(options.environmentRotation);
+    map->setIntensity(options.environmentIntensity);
+  } else if (options.environmentRotation != 0.0f && !options.environment.empty()) {
+    log::warn("--environment-rotation: a constant environment looks the same turned; ignored");
+  }
   const auto loadStart = std::chrono::steady_clock::now();
   scene::LoadOptions loadOptions;
   loadOptions.builtinLights = options.lights;
@@ -43,9 +63,11 @@ Setup loadSetup(const SceneOptions& options) {
   }
   setup.scene = scene::loadScene(options.scene, loadOptions);
   for (const auto& w : setup.scene.warnings) log::warn("{}", w);
-  if (!options.environment.empty()) setup.scene.environment = environment;
-  if (setup.scene.emissiveTriangles.empty() && setup.scene.punctualLights.empty() &&
-      setup.scene.environment == glm::vec3(0.0f)) {
+  if (!options.environment.empty()) setup.scene.environment = environment * options.environmentIntensity;
+  setup.scene.environmentMap = map;
+  setup.scene.environmentVisible = options.environmentVisible;
+  const bool environmentLights = map ? !map->black() : setup.scene.environment != glm::vec3(0.0f);
+  if (setup.scene.emissiveTriangles.empty() && setup.scene.punctualLights.empty() && !environmentLights) {
     log::warn("{}: the scene has no lights; it renders black unless lit by --environment (e.g. --environment 1)",
               options.scene);
   }

@@ -21,11 +21,15 @@ struct Setup {
   scene::Camera cameraAt(float frame) const { return path ? path->at(base, frame) : base; }
 };
 
-// Throws restir::Error (exit code 2 for a bad --camera index or --environment value).
+// Throws restir::Error (exit code 2 for a bad --camera index or --environment value; 1 or 2 for an
+// environment map that cannot be read, scene::loadEnvironmentMap).
 Setup loadSetup(const SceneOptions& options);
 vk::ContextOptions contextOptions(const RunOptions& options);
-// --environment: "" (none, black), "L" or "R,G,B" (finite, non-negative radiance).
+// --environment: "" (none, black), "L" or "R,G,B" (finite, non-negative radiance). Throws
+// restir::Error (exit code 2) for anything else.
 glm::vec3 parseEnvironment(const std::string& text);
+// Whether --environment names a map file (ends in .hdr or .exr, any case) rather than a radiance.
+bool isEnvironmentMapPath(const std::string& text);
 // Throws restir::Error when validation is on and reported errors.
 void checkValidation(const vk::Context& ctx);
 

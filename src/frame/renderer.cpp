@@ -183,7 +183,7 @@ shared::FrameConstants Renderer::frameConstants(const FrameInput& input, bool ji
   frame.resolution = glm::vec2(float(m_settings.width), float(m_settings.height));
   frame.jitter = jitter ? jitterOf(input.frameIndex) : glm::vec2(0.0f);
   frame.frameIndex = input.frameIndex;
-  frame.environment = m_scene.scene().environment;
+  frame.environmentBackground = glm::vec3(m_scene.scene().environmentVisible ? 1.0f : 0.0f);
   return frame;
 }
 

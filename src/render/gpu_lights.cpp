@@ -2,11 +2,14 @@
 #include "render/gpu_lights.h"
 
 #include <algorithm>
+#include <cstring>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "passes/indirect/indirect_io.h"
+#include "vk/check.h"
 
 namespace restir::render {
 
@@ -46,7 +49,7 @@ std::vector<uint32_t> buildEmitterLookup(const scene::Scene& scene, const std::v
 }
 
 GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const std::vector<uint32_t>& tlasInstances)
-    : m_list(scene::buildLightList(scene)) {
+    : m_list(scene::buildLightList(scene)), m_ctx(ctx) {
   // Buffers need at least one element even when the scene has no lights.
   std::vector<shared::LightRecord> lights = m_list.lights;
   if (lights.empty()) lights.push_back(shared::LightRecord{});
@@ -59,6 +62,68 @@ GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const st
   const std::vector<uint32_t> lookup = buildEmitterLookup(scene, tlasInstances, m_list);
   m_emitters = vk::uploadBuffer(ctx, lookup.data(), lookup.size() * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                 "emitter lookup");
+
+  // ---- The environment map -------------------------------------------------------------------
+  // A constant (or absent) environment is a 1x1 map: the shaders have no special case, and its
+  // density is exactly the uniform sphere's 1 / (4 pi).
+  std::optional<scene::EnvironmentMap> constant;
+  const scene::EnvironmentMap* map = scene.environmentMap.get();
+  if (!map) map = &constant.emplace(1u, 1u, std::vector<glm::vec3>{scene.environment}, "constant environment");
+  constexpr VkFormat kFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+  VkFormatProperties props{};
+  vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), kFormat, &props);
+  if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)) {
+    throw Error(fmt::format("{}: this device cannot filter RGBA32F textures (needed for environment maps)", map->name()));
+  }
+  const uint32_t width = map->width(), height = map->height();
+  const VkDeviceSize texelBytes = VkDeviceSize(width) * height * 4u * sizeof(float);
+  {
+    vk::Buffer staging(ctx, texelBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload,
+                       "environment staging");
+    auto* rgba = static_cast<float*>(staging.mapped());
+    const std::vector<glm::vec3>& texels = map->texels();
+    for (size_t i = 0; i < texels.size(); ++i) {
+      rgba[4 * i + 0] = texels[i].x;
+      rgba[4 * i + 1] = texels[i].y;
+      rgba[4 * i + 2] = texels[i].z;
+      rgba[4 * i + 3] = 1.0f;
+    }
+    m_environmentImage = vk::Image(ctx, width, height, kFormat,
+                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "environment map");
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+      vk::transitionImage(cmd, m_environmentImage.handle(), VK_IMAGE_LAYOUT_UNDEFINED,
+                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+      VkBufferImageCopy region{};
+      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.imageExtent = {width, height, 1};
+      vkCmdCopyBufferToImage(cmd, staging.handle(), m_environmentImage.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             1, &region);
+      vk::transitionImage(cmd, m_environmentImage.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
+  }
+  // The lookup environmentBilinearTaps describes (shared/environment.h): texel centres at
+  // (x + 1/2) / width, wrapping in u, clamped in v, no mipmaps.
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.magFilter = VK_FILTER_LINEAR;
+  info.minFilter = VK_FILTER_LINEAR;
+  info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  info.addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  info.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  info.maxLod = 0.0f;
+  vk::check(vkCreateSampler(ctx.device(), &info, nullptr, &m_environmentSampler), "vkCreateSampler");
+  std::vector<shared::AliasEntry> texelTable = map->aliasTable();
+  if (texelTable.empty()) texelTable.push_back(shared::AliasEntry{});  // a black map: never sampled
+  m_environmentAlias = vk::uploadBuffer(ctx, texelTable.data(), texelTable.size() * sizeof(texelTable[0]),
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "environment alias table");
+  const shared::EnvironmentMapInfo mapInfo = map->info();
+  m_environmentInfo = vk::uploadBuffer(ctx, &mapInfo, sizeof(mapInfo), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                       "environment info");
+}
+
+GpuLights::~GpuLights() {
+  if (m_environmentSampler != VK_NULL_HANDLE) vkDestroySampler(m_ctx.device(), m_environmentSampler, nullptr);
 }
 
 }  // namespace restir::render

@@ -1,8 +1,9 @@
-// The scene's lights on the GPU (bindings kSceneBindingLights / LightAlias / Emitters of the
-// scene set): the light records and power alias table of scene::buildLightList, and the
-// emitter lookup that maps a triangle a ray hit to its light index (for MIS of BRDF-sampled
-// rays). Built once with the GpuScene, which owns it; every pass that samples or hits lights
-// reads it there.
+// The scene's lights on the GPU (bindings kSceneBindingLights / LightAlias / Emitters /
+// Environment* of the scene set): the light records and power alias table of
+// scene::buildLightList, the emitter lookup that maps a triangle a ray hit to its light index
+// (for MIS of BRDF-sampled rays), and the environment map (texels, per-texel alias table,
+// EnvironmentMapInfo; docs/environment.md). Built once with the GpuScene, which owns it; every
+// pass that samples or hits lights reads it there.
 #pragma once
 
 #include <vector>
@@ -22,6 +23,9 @@ std::vector<uint32_t> buildEmitterLookup(const scene::Scene& scene, const std::v
 class GpuLights {
  public:
   GpuLights(const vk::Context& ctx, const scene::Scene& scene, const std::vector<uint32_t>& tlasInstances);
+  ~GpuLights();
+  GpuLights(const GpuLights&) = delete;
+  GpuLights& operator=(const GpuLights&) = delete;
 
   const scene::LightList& list() const { return m_list; }
   uint32_t count() const { return uint32_t(m_list.lights.size()); }
@@ -30,13 +34,28 @@ class GpuLights {
   const vk::Buffer& records() const { return m_records; }
   const vk::Buffer& alias() const { return m_alias; }
   const vk::Buffer& emitters() const { return m_emitters; }
-  uint64_t bytes() const { return m_records.size() + m_alias.size() + m_emitters.size(); }
+  // The environment: Scene::environmentMap, else Scene::environment as a 1x1 map (black: none).
+  // The image is RGBA32F (docs/environment.md: half floats clip the sun) sampled through
+  // environmentSampler() (linear, u repeats, v clamps to the edge).
+  const vk::Image& environmentImage() const { return m_environmentImage; }
+  VkSampler environmentSampler() const { return m_environmentSampler; }
+  const vk::Buffer& environmentAlias() const { return m_environmentAlias; }
+  const vk::Buffer& environmentInfo() const { return m_environmentInfo; }
+  uint64_t bytes() const {
+    return m_records.size() + m_alias.size() + m_emitters.size() + m_environmentAlias.size() +
+           m_environmentInfo.size() + uint64_t(m_environmentImage.width()) * m_environmentImage.height() * 16u;
+  }
 
  private:
   scene::LightList m_list;
   vk::Buffer m_records;
   vk::Buffer m_alias;
   vk::Buffer m_emitters;
+  const vk::Context& m_ctx;
+  vk::Image m_environmentImage;
+  VkSampler m_environmentSampler = VK_NULL_HANDLE;
+  vk::Buffer m_environmentAlias;
+  vk::Buffer m_environmentInfo;
 };
 
 }  // namespace restir::render

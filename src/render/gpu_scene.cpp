@@ -243,6 +243,9 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
           {shared::kSceneBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingLightAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
+          {shared::kSceneBindingEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, rayStages},
+          {shared::kSceneBindingEnvironmentAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
+          {shared::kSceneBindingEnvironmentInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16384, rayStages, true},
       },
       textureCount, "scene");
@@ -253,6 +256,13 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
   m_set.writeBuffer(shared::kSceneBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lights->records().handle());
   m_set.writeBuffer(shared::kSceneBindingLightAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lights->alias().handle());
   m_set.writeBuffer(shared::kSceneBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_lights->emitters().handle());
+  m_set.writeSampledImages(shared::kSceneBindingEnvironmentMap,
+                           {{m_lights->environmentSampler(), m_lights->environmentImage().view(),
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}});
+  m_set.writeBuffer(shared::kSceneBindingEnvironmentAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    m_lights->environmentAlias().handle());
+  m_set.writeBuffer(shared::kSceneBindingEnvironmentInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    m_lights->environmentInfo().handle());
   m_set.writeSampledImages(shared::kSceneBindingTextures, imageInfos);
 }
 

@@ -1,6 +1,6 @@
 // The scene on the GPU: one vertex and one index buffer for all primitives, materials, bindless
-// textures, one compacted BLAS per mesh, a TLAS over the instances, the lights (gpu_lights.h),
-// and the descriptor set kSetScene (shared/bindings.h) that holds them all.
+// textures, one compacted BLAS per mesh, a TLAS over the instances, the lights and environment
+// map (gpu_lights.h), and the descriptor set kSetScene (shared/bindings.h) that holds them all.
 #pragma once
 
 #include <memory>

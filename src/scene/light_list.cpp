@@ -93,10 +93,17 @@ LightList buildLightList(const Scene& scene) {
     }
     list.lights.push_back(r);
   }
-  if (scene.environment.x > 0.0f || scene.environment.y > 0.0f || scene.environment.z > 0.0f) {
+  // The environment: a map's power comes from its average radiance x intensity (a constant map's
+  // average is its value, so both forms get the same power); a black map is no light.
+  const EnvironmentMap* map = scene.environmentMap.get();
+  const glm::vec3 environment = map ? (map->black() ? glm::vec3(0.0f) : map->averageRadiance() * map->intensity())
+                                    : scene.environment;
+  if (environment.x > 0.0f || environment.y > 0.0f || environment.z > 0.0f) {
     shared::LightRecord r{};
     r.type = shared::kLightEnvironment;
-    r.emission = scene.environment;
+    r.emission = environment;
+    const shared::EnvironmentMapInfo info = map ? map->info() : shared::EnvironmentMapInfo{};
+    r.p2 = map ? glm::vec3(info.rotationCos, 0.0f, info.rotationSin) : glm::vec3(1.0f, 0.0f, 0.0f);
     r.emissiveTexture = shared::kNoTexture;
     list.environmentIndex = uint32_t(list.lights.size());
     list.lights.push_back(r);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "../../shaders/shared/scene_types.h"
+#include "scene/environment_map.h"
 
 namespace restir::scene {
 
@@ -130,9 +132,14 @@ struct Scene {
   std::vector<EmissiveTriangle> emissiveTriangles;
   std::vector<Camera> cameras;  // in glTF order; may be empty
   std::vector<std::string> warnings;
-  // Constant radiance arriving from every direction (--environment; glTF has no environment).
-  // Zero: none. Background pixels show it; it lights the scene as a light of its own.
+  // Constant radiance arriving from every direction (--environment L or R,G,B; glTF has no
+  // environment). Zero: none. Used when environmentMap is empty (the GPU then holds it as a 1x1
+  // map). Background pixels show the environment; it lights the scene as a light of its own.
   glm::vec3 environment{0.0f};
+  // An HDR map (--environment PATH.hdr|.exr) with its rotation and intensity; replaces `environment`.
+  std::shared_ptr<EnvironmentMap> environmentMap;
+  // Whether primary rays that miss see the environment (--environment-visible); it lights either way.
+  bool environmentVisible = true;
 
   size_t triangleCount() const;  // over instances
   Bounds bounds() const;         // world space at frame 0

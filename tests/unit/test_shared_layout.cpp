@@ -146,7 +146,7 @@ TEST(SharedLayout, CameraDataIs64Bytes) {
 
 TEST(SharedLayout, FrameConstantsIs160Bytes) {
   // By hand: 2 x CameraData (64) = 128; vec2 resolution 8 -> 136; vec2 jitter 8 -> 144;
-  // frameIndex 4 -> 148; vec3 environment 12 -> 160 (scalar layout: the uniform block is
+  // frameIndex 4 -> 148; vec3 environmentBackground 12 -> 160 (scalar layout: the uniform block is
   // declared scalar, so the vec3 need not start at a multiple of 16).
   RESTIR_EXPECT_SIZE(FrameConstants, 160);
   RESTIR_EXPECT_OFFSET(FrameConstants, camera, 0);
@@ -154,7 +154,7 @@ TEST(SharedLayout, FrameConstantsIs160Bytes) {
   RESTIR_EXPECT_OFFSET(FrameConstants, resolution, 128);
   RESTIR_EXPECT_OFFSET(FrameConstants, jitter, 136);
   RESTIR_EXPECT_OFFSET(FrameConstants, frameIndex, 144);
-  RESTIR_EXPECT_OFFSET(FrameConstants, environment, 148);
+  RESTIR_EXPECT_OFFSET(FrameConstants, environmentBackground, 148);
 }
 
 TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
@@ -197,6 +197,9 @@ TEST(SharedLayout, PresampledLightIs128Bytes) {
 TEST(SharedLayout, DescriptorSetsAreNumberedInOneOrder) {
   static_assert(kSetScene == 0u && kSetGBuffer == 1u && kSetPrevGBuffer == 2u && kSetPass == 3u && kSetCount == 4u);
   static_assert(kSceneBindingTextures > kSceneBindingEmitters && kSceneBindingTextures > kSceneBindingLights);
+  static_assert(kSceneBindingTextures > kSceneBindingEnvironmentMap &&
+                kSceneBindingTextures > kSceneBindingEnvironmentAlias &&
+                kSceneBindingTextures > kSceneBindingEnvironmentInfo);
   static_assert(kGBufferBindingColor == kGBufferBindingPosition + kGBufferTargetCount - 1u);
   EXPECT_EQ(kSetPass + 1u, kSetCount);
 }

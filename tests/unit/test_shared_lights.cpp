@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "common/test_stats.h"
@@ -147,18 +148,25 @@ TEST(SharedLights, DirectionalGivesIlluminanceFromReverseDirection) {
   EXPECT_EQ(lightPointPdf(l, 0.5f), 0.5f);
 }
 
-// The environment: directions uniform on the sphere (mean 0, E[d_i d_j] = delta_ij / 3 within 5
-// sigma for N samples: sd of a component's mean sqrt(1/3N), of a second moment sqrt(4/45N)),
-// radiance L from every direction whatever the receiver, density pLight / 4 pi per steradian,
-// not a delta light, power pi L x the cross-section.
-TEST(SharedLights, EnvironmentIsUniformOverTheSphereWithRadianceL) {
+// The environment: the sample's uv are map coordinates (drawn by the map's alias table on the
+// GPU), the direction is the map's (shared/environment.h) turned by the record's rotation
+// p2 = (cos, 0, sin); radiance L arrives whatever the receiver; a constant (1x1) map's density is
+// pLight / 4 pi per steradian; not a delta light; power pi L x the cross-section.
+TEST(SharedLights, EnvironmentSampleIsTheMapDirectionOfItsUv) {
   LightRecord l{};
   l.type = kLightEnvironment;
   l.emission = vec3(2.0f, 1.0f, 0.5f);
+  const float degrees = 90.0f;
+  const float radians = degrees * float(kPiD) / 180.0f;
+  l.p2 = vec3(std::cos(radians), 0.0f, std::sin(radians));
+  EnvironmentMapInfo info{};
+  info.width = 8;
+  info.height = 4;
+  info.intensity = 1.0f;
+  info.rotationCos = l.p2.x;
+  info.rotationSin = l.p2.z;
   Rng rng = rngInit(uvec2(3, 4), 5, 6);
-  const int n = 200000;
-  double m[3] = {0, 0, 0}, mm[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     const vec2 u(rngNext(rng), rngNext(rng));
     const LightPoint p = lightPointFromRandom(l, u);
     vec3 wi;
@@ -167,17 +175,16 @@ TEST(SharedLights, EnvironmentIsUniformOverTheSphereWithRadianceL) {
     const vec3 e = lightIncident(l, p, l.emission, x, wi, dist);
     ASSERT_EQ(e, l.emission);
     ASSERT_EQ(dist, kDirectionalDistance);
-    ASSERT_NEAR(length(wi), 1.0f, 1e-5f);
-    for (int a = 0; a < 3; ++a) {
-      m[a] += wi[a];
-      for (int b = 0; b < 3; ++b) mm[a][b] += double(wi[a]) * wi[b];
-    }
+    const vec3 expected = environmentDirectionFromUv(info, u);
+    ASSERT_NEAR(wi.x, expected.x, 1e-5f);
+    ASSERT_NEAR(wi.y, expected.y, 1e-5f);
+    ASSERT_NEAR(wi.z, expected.z, 1e-5f);
   }
-  for (int a = 0; a < 3; ++a) {
-    EXPECT_NEAR(m[a] / n, 0.0, 5.0 * std::sqrt(1.0 / (3.0 * n))) << a;
-    for (int b = 0; b < 3; ++b)
-      EXPECT_NEAR(mm[a][b] / n, a == b ? 1.0 / 3.0 : 0.0, 5.0 * std::sqrt(4.0 / (45.0 * n))) << a << b;
-  }
+  // At +90 degrees the map's centre column (u = 1/2) on the horizon looks along -X.
+  const vec3 centre = lightPointFromRandom(l, vec2(0.5f, 0.5f)).position * (1.0f / kDirectionalDistance);
+  EXPECT_NEAR(centre.x, -1.0f, 1e-5f);
+  EXPECT_NEAR(centre.y, 0.0f, 1e-5f);
+  EXPECT_NEAR(centre.z, 0.0f, 1e-5f);
   EXPECT_FLOAT_EQ(lightPointPdf(l, 0.5f), float(0.5 / (4.0 * kPiD)));
   EXPECT_FALSE(lightIsDelta(l));
   EXPECT_FLOAT_EQ(lightPower(l, 3.0f), luminance(l.emission) * float(kPiD) * 3.0f);
@@ -359,6 +366,29 @@ TEST(SharedLights, BuildLightListAppendsTheEnvironment) {
   EXPECT_GT(list.power[1], 0.0f);
   scene.environment = glm::vec3(0.0f);
   EXPECT_EQ(buildLightList(scene).environmentIndex, shared::kInvalidLight);
+}
+
+// Scene::environmentMap replaces the constant: its record's emission is intensity x the map's
+// average radiance (so a constant map has the power of the constant form), p2 carries the
+// rotation, and a black map adds no light.
+TEST(SharedLights, BuildLightListTakesTheEnvironmentMapsPowerAndRotation) {
+  Scene constant;
+  constant.environment = glm::vec3(0.5f, 1.0f, 2.0f);
+  const LightList reference = buildLightList(constant);
+  Scene mapped;
+  mapped.environmentMap = std::make_shared<EnvironmentMap>(
+      16u, 8u, std::vector<glm::vec3>(16 * 8, glm::vec3(0.25f, 0.5f, 1.0f)), "constant.hdr");
+  mapped.environmentMap->setIntensity(2.0f);
+  mapped.environmentMap->setRotationDegrees(30.0f);
+  const LightList list = buildLightList(mapped);
+  ASSERT_EQ(list.lights.size(), 1u);
+  EXPECT_EQ(list.environmentIndex, 0u);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(list.lights[0].emission[c], constant.environment[c], 1e-5f * 2.0f) << c;
+  EXPECT_NEAR(list.power[0], reference.power[0], 1e-5f * reference.power[0]);
+  EXPECT_NEAR(list.lights[0].p2.x, std::cos(kPi / 6.0), 1e-6);
+  EXPECT_NEAR(list.lights[0].p2.z, std::sin(kPi / 6.0), 1e-6);
+  mapped.environmentMap = std::make_shared<EnvironmentMap>(4u, 2u, std::vector<glm::vec3>(8, glm::vec3(0.0f)), "black.hdr");
+  EXPECT_EQ(buildLightList(mapped).environmentIndex, shared::kInvalidLight);
 }
 
 TEST(SharedLights, BuildLightListPutsTrianglesFirstWithConsistentPower) {

@@ -1,0 +1,364 @@
+// HDR environment maps on the GPU (docs/environment.md): a constant map equals the constant
+// environment, the sun-disc closed form on a Lambert plane in reference mode and in ReSTIR,
+// rotation, the hidden background, and bad map files on the command line. Test maps come from
+// tests/common/environment_test_maps.h; tolerances come from the spread of independent batches
+// (4 standard errors of their mean, plus 0.2 % for float sums).
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "common/environment_test_maps.h"
+#include "common/run_command.h"
+#include "gpu_test_util.h"
+#include "scene/environment_map.h"
+
+namespace restir::test {
+namespace {
+
+using render::Aov;
+
+constexpr double kPiD = 3.14159265358979323846;
+constexpr float kRho = 0.5f;     // the plane's albedo (Lambert lobe only)
+constexpr uint32_t kSize = 32;   // image side (px)
+
+struct MeanSe {
+  double mean = 0.0, se = 0.0;
+};
+MeanSe meanSe(const std::vector<double>& v) {
+  MeanSe r;
+  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+  double s = 0.0;
+  for (double x : v) s += (x - r.mean) * (x - r.mean);
+  r.se = std::sqrt(s / double(v.size() - 1) / double(v.size()));
+  return r;
+}
+
+std::filesystem::path tempDir() {
+  auto dir = std::filesystem::temp_directory_path() / ("restir_envgpu_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::shared_ptr<scene::EnvironmentMap> makeMap(uint32_t width, uint32_t height, std::vector<glm::vec3> texels,
+                                               float rotationDegrees = 0.0f) {
+  auto map = std::make_shared<scene::EnvironmentMap>(width, height, std::move(texels), "test map");
+  map->setRotationDegrees(rotationDegrees);
+  return map;
+}
+
+// A 40 m Lambert square of albedo kRho facing `normal` (+Y or -X), nothing else: it sees the
+// environment over its whole hemisphere and never itself, so one reflection is all there is.
+scene::Scene planeFacing(glm::vec3 normal) {
+  TestScene t;
+  const scene::Material m = makeMaterial({kRho, kRho, kRho, 1.0f}, 1.0f, 0.0f);
+  if (normal.y > 0.5f) {
+    t.addQuad({0, 0, 0}, {20, 0, 0}, {0, 0, 20}, m);  // cross(halfV, halfU) = +Y
+  } else {
+    t.addQuad({0, 0, 0}, {0, 20, 0}, {0, 0, 20}, m);  // cross(halfV, halfU) = -X
+  }
+  return t.scene;
+}
+
+// Looking straight down at the +Y plane, or along +X at the -X plane, filling the image.
+scene::Camera cameraFor(glm::vec3 normal) {
+  if (normal.y > 0.5f) return lookAt({0, 4, 0}, {0, 0, 0}, glm::radians(30.0f), {0, 0, -1});
+  return lookAt({-4, 0, 0}, {0, 0, 0}, glm::radians(30.0f));
+}
+
+render::RendererSettings baseSettings() {
+  render::RendererSettings rs;
+  rs.width = rs.height = kSize;
+  rs.direct.lambertOnly = true;
+  rs.indirect.bounces = 2;
+  return rs;
+}
+
+// Reference mode: `batches` successive batches of `spp` samples per pixel on one renderer (each
+// batch's samples have their own random streams); the image mean of each batch, recovered from
+// the running means, is an independent estimate.
+MeanSe referenceMean(const scene::Scene& s, const scene::Camera& cam, uint32_t spp, uint32_t batches) {
+  render::RendererSettings rs = baseSettings();
+  rs.mode = render::RenderMode::Reference;
+  render::Renderer r(gpuContext(), s, rs);
+  render::FrameInput in;
+  in.camera = in.prevCamera = cam;
+  std::vector<double> means;
+  double previous = 0.0;
+  for (uint32_t b = 0; b < batches; ++b) {
+    r.renderReference(in, spp);
+    const ImageF c = r.readback(Aov::Color);
+    EXPECT_TRUE(allFinite(c));
+    const double running = imageMean(c);
+    means.push_back(double(b + 1) * running - double(b) * previous);
+    previous = running;
+  }
+  return meanSe(means);
+}
+
+// Real time with `rs` (no temporal reuse, no accumulation: frames are independent): the image
+// means of `frames` frames.
+MeanSe realtimeMean(const scene::Scene& s, const scene::Camera& cam, const render::RendererSettings& rs,
+                    uint32_t frames) {
+  render::Renderer r(gpuContext(), s, rs);
+  render::FrameInput in;
+  in.camera = in.prevCamera = cam;
+  std::vector<double> means;
+  for (uint32_t f = 0; f < frames; ++f) {
+    in.frameIndex = f;
+    r.render(in);
+    const ImageF c = r.readback(Aov::Color);
+    EXPECT_TRUE(allFinite(c));
+    means.push_back(imageMean(c));
+  }
+  return meanSe(means);
+}
+
+// ReSTIR with spatial reuse (unbiased: pairwise MIS with visibility), 8 candidates per pixel.
+// Temporal reuse would correlate the frames whose spread gives the tolerance; the spatial pass
+// re-evaluates neighbours' environment samples exactly as the temporal one does.
+render::RendererSettings restirSettings() {
+  render::RendererSettings rs = baseSettings();
+  rs.direct.mode = passes::DirectMode::Restir;
+  rs.direct.reuse = passes::ReuseMode::Spatial;
+  rs.direct.bias = passes::BiasMode::Unbiased;
+  rs.direct.candidates = 8;
+  return rs;
+}
+
+class EnvironmentGpu : public GpuTest {};
+
+// ---- A constant map is the constant environment ---------------------------------------------
+
+// A 16 x 8 map of constant L and --environment L (a 1x1 map on the GPU) both give the plane
+// rho L (reference mode and ReSTIR, each within 4 standard errors of the batch means plus 0.2 %),
+// and the background seen directly is L exactly where both look the map up (the filtered
+// constant, to float rounding).
+TEST_F(EnvironmentGpu, ConstantMapEqualsConstantEnvironment) {
+  const float L = 1.5f;
+  const double expected = double(kRho) * L;
+  const glm::vec3 up(0, 1, 0);
+  scene::Scene constant = planeFacing(up);
+  constant.environment = glm::vec3(L);
+  scene::Scene mapped = planeFacing(up);
+  mapped.environmentMap = makeMap(16, 8, std::vector<glm::vec3>(16 * 8, glm::vec3(L)));
+  const scene::Camera cam = cameraFor(up);
+  for (const scene::Scene* s : {&constant, &mapped}) {
+    const char* name = s == &constant ? "constant" : "16x8 map";
+    const MeanSe ref = referenceMean(*s, cam, 4, 8);
+    const MeanSe rt = realtimeMean(*s, cam, restirSettings(), 8);
+    std::cout << fmt::format("{}: reference {:.5f} +- {:.5f}, restir {:.5f} +- {:.5f} (expected {:.5f})\n", name,
+                             ref.mean, ref.se, rt.mean, rt.se, expected);
+    EXPECT_NEAR(ref.mean, expected, 4.0 * ref.se + 2e-3 * expected) << name;
+    EXPECT_NEAR(rt.mean, expected, 4.0 * rt.se + 2e-3 * expected) << name;
+  }
+  // The background: a camera looking up into the sky.
+  const scene::Camera sky = lookAt({0, 4, 0}, {0, 8, 0}, glm::radians(30.0f), {0, 0, -1});
+  for (const scene::Scene* s : {&constant, &mapped}) {
+    render::RendererSettings rs = baseSettings();
+    render::Renderer r(gpuContext(), *s, rs);
+    render::FrameInput in;
+    in.camera = in.prevCamera = sky;
+    r.render(in);
+    EXPECT_NEAR(imageMean(r.readback(Aov::Color)), L, 1e-5 * L);
+    rs.mode = render::RenderMode::Reference;
+    render::Renderer ref(gpuContext(), *s, rs);
+    ref.renderReference(in, 2);
+    EXPECT_NEAR(imageMean(ref.readback(Aov::Color)), L, 1e-5 * L);
+  }
+}
+
+// ---- The sun disc: E = pi L_sky + E_sun ------------------------------------------------------
+
+// docs/environment.md, "Closed form for the GPU test": a constant sky L_sky plus a disc of
+// half-angle a = n pi / height at the zenith adding L_s, over a Lambert plane facing +Y, reflects
+// rho (L_sky + E_sun / pi), E_sun = L_s pi sin^2(a), plus the bilinear ramp of the disc's edge,
+// pi L_s h^2 cos(2a) / 12 in E (h = pi / height). The disc covers 2 % of the hemisphere but
+// brings 3/4 of the irradiance: what importance sampling by the map's table is for.
+struct SunDisc {
+  uint32_t width = 128, height = 64, rows = 4;
+  float sky = 0.5f, sun = 40.0f;
+  double a() const { return double(rows) * kPiD / double(height); }
+  double expected() const {
+    const double h = kPiD / double(height);
+    const double eSun = double(sun) * kPiD * std::sin(a()) * std::sin(a());
+    const double ramp = kPiD * double(sun) * h * h * std::cos(2.0 * a()) / 12.0;
+    return double(kRho) * (double(sky) + (eSun + ramp) / kPiD);
+  }
+  std::vector<glm::vec3> texels() const {
+    return zenithDiscMap(width, height, glm::vec3(sky), glm::vec3(sun), rows);
+  }
+};
+
+TEST_F(EnvironmentGpu, SunDiscOverLambertPlaneInReferenceMode) {
+  const SunDisc d;
+  scene::Scene s = planeFacing({0, 1, 0});
+  s.environmentMap = makeMap(d.width, d.height, d.texels());
+  const MeanSe m = referenceMean(s, cameraFor({0, 1, 0}), 8, 8);
+  std::cout << fmt::format("sun disc, reference: {:.5f} +- {:.5f} (expected {:.5f}, sky alone {:.5f})\n", m.mean, m.se,
+                           d.expected(), double(kRho) * d.sky);
+  EXPECT_NEAR(m.mean, d.expected(), 4.0 * m.se + 2e-3 * d.expected());
+  EXPECT_LT(m.se, 1e-2 * d.expected()) << "importance sampling should make 8 spp of this map nearly noise-free";
+}
+
+TEST_F(EnvironmentGpu, SunDiscOverLambertPlaneInRestir) {
+  const SunDisc d;
+  scene::Scene s = planeFacing({0, 1, 0});
+  s.environmentMap = makeMap(d.width, d.height, d.texels());
+  const MeanSe m = realtimeMean(s, cameraFor({0, 1, 0}), restirSettings(), 8);
+  std::cout << fmt::format("sun disc, restir: {:.5f} +- {:.5f} (expected {:.5f})\n", m.mean, m.se, d.expected());
+  EXPECT_NEAR(m.mean, d.expected(), 4.0 * m.se + 2e-3 * d.expected());
+}
+
+// ---- Rotation ----------------------------------------------------------------------------------
+
+// A sun on the horizon in the map's centre column (map direction -Z) over a constant sky, and a
+// plane facing -X. docs/environment.md: at rotation +90 degrees the centre column looks along -X,
+// so the plane faces the sun; at -90 it looks along +X, behind the plane, which then sees the sky
+// alone (rho L_sky exactly up to noise); at 0 the sun is on the plane's horizon.
+TEST_F(EnvironmentGpu, RotationTurnsTheSunAsDocumented) {
+  SkyWithSun f;
+  f.zenith = f.horizon = f.ground = glm::vec3(0.5f);
+  f.sunDirection = glm::vec3(0.0f, 0.0f, -1.0f);
+  f.sunAngularRadius = 0.15f;
+  f.sunRadiance = glm::vec3(20.0f);
+  const uint32_t w = 128, h = 64;
+  const std::vector<glm::vec3> texels = rasterizeMap(w, h, f);
+  const double sky = double(kRho) * 0.5;
+  const double sun = double(kRho) * 20.0 * std::sin(0.15) * std::sin(0.15);  // rho E_sun / pi, disc on the normal
+  const glm::vec3 normal(-1, 0, 0);
+  std::vector<double> means;
+  for (float degrees : {90.0f, -90.0f, 0.0f}) {
+    scene::Scene s = planeFacing(normal);
+    s.environmentMap = makeMap(w, h, texels, degrees);
+    // The CPU map agrees on where the sun went.
+    const glm::vec3 towardsSun = s.environmentMap->radiance(glm::vec3(-1, 0, 0));
+    EXPECT_EQ(towardsSun.x > 10.0f, degrees == 90.0f) << degrees;
+    const MeanSe m = referenceMean(s, cameraFor(normal), 4, 8);
+    std::cout << fmt::format("rotation {}: {:.5f} +- {:.5f} (sky alone {:.5f}, sky + sun {:.5f})\n", degrees, m.mean,
+                             m.se, sky, sky + sun);
+    means.push_back(m.mean);
+    if (degrees == -90.0f) {
+      EXPECT_NEAR(m.mean, sky, 4.0 * m.se + 2e-3 * sky);
+    }
+    // The rasterised disc is not exactly round, and the filter ramps its edge: 5 % of the sun's part.
+    if (degrees == 90.0f) {
+      EXPECT_NEAR(m.mean, sky + sun, 4.0 * m.se + 0.05 * sun);
+    }
+  }
+  // At 0 degrees the sun straddles the plane's horizon: under a quarter of what facing it gives.
+  EXPECT_LT(means[2], means[1] + 0.25 * (means[0] - means[1]));
+}
+
+// ---- --environment-visible off -------------------------------------------------------------
+
+// Hiding the background blackens the pixels that see the map and changes nothing else: the same
+// seed renders the plane identically, and a view of the sky alone is black (real time and
+// reference mode).
+TEST_F(EnvironmentGpu, HiddenBackgroundIsBlackAndLightsTheSame) {
+  const SunDisc d;
+  scene::Scene shown = planeFacing({0, 1, 0});
+  shown.environmentMap = makeMap(d.width, d.height, d.texels());
+  scene::Scene hidden = shown;
+  hidden.environmentVisible = false;
+  // Half plane, half sky: looking at the horizon.
+  const scene::Camera horizon = lookAt({0, 1, 0}, {0, 1, -10}, glm::radians(60.0f));
+  for (render::RenderMode mode : {render::RenderMode::Realtime, render::RenderMode::Reference}) {
+    render::RendererSettings rs = baseSettings();
+    rs.mode = mode;
+    render::FrameInput in;
+    in.camera = in.prevCamera = horizon;
+    render::Renderer a(gpuContext(), shown, rs), b(gpuContext(), hidden, rs);
+    if (mode == render::RenderMode::Reference) {
+      a.renderReference(in, 2);
+      b.renderReference(in, 2);
+    } else {
+      a.render(in);
+      b.render(in);
+    }
+    const ImageF ia = a.readback(Aov::Color), ib = b.readback(Aov::Color);
+    uint32_t sky = 0, plane = 0;
+    for (uint32_t y = 0; y < kSize; ++y) {
+      for (uint32_t x = 0; x < kSize; ++x) {
+        const float* pa = ia.at(x, y);
+        const float* pb = ib.at(x, y);
+        if (y < kSize / 2 - 1) {  // above the horizon: the sky
+          ++sky;
+          EXPECT_GT(rgbMean(pa), 0.9 * d.sky) << x << "," << y;
+          EXPECT_EQ(rgbMean(pb), 0.0) << x << "," << y;
+        } else if (y > kSize / 2 + 3) {  // below, nearer than the plane's edge: lit the same
+          ++plane;
+          EXPECT_EQ(pa[0], pb[0]) << x << "," << y;
+          EXPECT_EQ(pa[1], pb[1]) << x << "," << y;
+          EXPECT_EQ(pa[2], pb[2]) << x << "," << y;
+          EXPECT_GT(rgbMean(pb), 0.0);
+        }
+      }
+    }
+    EXPECT_GT(sky, 0u);
+    EXPECT_GT(plane, 0u);
+  }
+}
+
+// ---- The command line -------------------------------------------------------------------------
+
+RunResult run(const std::string& args) { return runCommand(std::string(RESTIR_BINARY) + " " + args); }
+
+// A map file on the command line renders (exit 0); a missing, truncated or unknown-format map
+// gives one line naming the file and a non-zero exit code, before any frame.
+TEST(EnvironmentMapCli, MapFilesRenderAndBadOnesFailInOneLine) {
+  const auto dir = tempDir();
+  const std::string good = (dir / "sky.hdr").string();
+  const SunDisc d;
+  writeHdrFile(good, d.width, d.height, d.texels());
+  const std::string out = (dir / "out.exr").string();
+  const RunResult ok = run("render --quiet --validate --width 16 --height 16 --scene builtin:plane --environment " +
+                           good + " --environment-rotation 30 --environment-intensity 2 --environment-visible off "
+                           "--out " + out);
+  EXPECT_EQ(ok.exitCode, 0) << ok.output;
+
+  const std::string truncated = (dir / "truncated.hdr").string();
+  {
+    std::vector<uint8_t> bytes;
+    FILE* in = std::fopen(good.c_str(), "rb");
+    ASSERT_NE(in, nullptr);
+    int c;
+    while ((c = std::fgetc(in)) != EOF) bytes.push_back(uint8_t(c));
+    std::fclose(in);
+    FILE* o = std::fopen(truncated.c_str(), "wb");
+    ASSERT_NE(o, nullptr);
+    std::fwrite(bytes.data(), 1, bytes.size() / 2, o);
+    std::fclose(o);
+  }
+  const std::string notAMap = (dir / "garbage.exr").string();
+  {
+    FILE* o = std::fopen(notAMap.c_str(), "wb");
+    ASSERT_NE(o, nullptr);
+    std::fputs("not an OpenEXR file\n", o);
+    std::fclose(o);
+  }
+  for (const std::string& bad : {(dir / "missing.hdr").string(), truncated, notAMap}) {
+    const RunResult r = run("render --quiet --width 8 --height 8 --environment " + bad + " --out " + out);
+    EXPECT_NE(r.exitCode, 0) << bad;
+    EXPECT_EQ(lineCount(r.output), 1) << r.output;
+    EXPECT_NE(r.output.find(std::filesystem::path(bad).filename().string()), std::string::npos) << r.output;
+  }
+}
+
+// The new settings are declared once: --print-settings lists them with their values.
+TEST(EnvironmentMapCli, PrintSettingsListsTheEnvironmentSettings) {
+  const RunResult r = run("render --print-settings --environment-rotation 30 --environment-intensity 2 "
+                          "--environment-visible off");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("--environment-rotation 30"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--environment-intensity 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--environment-visible off"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace restir::test
