@@ -9,8 +9,12 @@
 #include "core/settings.h"
 #include "frame/aov.h"
 #include "frame/renderer_settings.h"
+#include "scene/scene.h"
 
 namespace restir::app {
+
+inline constexpr settings::Choice<scene::EnvironmentSampling> kEnvironmentSamplingChoices[] = {
+    {"importance", scene::EnvironmentSampling::Importance}, {"uniform", scene::EnvironmentSampling::Uniform}};
 
 // The scene and how it is seen: changing any of these loads the scene again.
 struct SceneOptions {
@@ -20,6 +24,7 @@ struct SceneOptions {
   float environmentRotation = 0.0f;   // degrees about +Y, right-handed (docs/environment.md)
   float environmentIntensity = 1.0f;  // multiplies the environment's radiance
   bool environmentVisible = true;     // primary rays that miss see it (off: black background, same lighting)
+  scene::EnvironmentSampling environmentSampling = scene::EnvironmentSampling::Importance;
   int32_t camera = -1;       // glTF camera index, -1 = the first camera or one framing the scene
   std::string cameraPath;    // a JSON keyframe file, "orbit", or "" (still)
   bool allowOutsideUris = false;  // the scene's buffer and image URIs may name files outside its folder
@@ -44,6 +49,10 @@ struct SceneOptions {
     v(environmentVisible, {"environment-visible", "Show the environment where primary rays miss (off: black background; "
                                                   "it lights the scene either way)",
                            {}, Apply::Reload});
+    v(environmentSampling, {"environment-sampling", "Environment directions: importance (the map's texel table) or "
+                                                    "uniform over the sphere (for comparisons)",
+                            {}, Apply::Reload},
+      settings::Choices<scene::EnvironmentSampling>(kEnvironmentSamplingChoices));
     v(camera, {"camera", "glTF camera index (-1: the first camera, else one framing the scene)", {}, Apply::Reload},
       settings::Range<int32_t>{-1, 1 << 20});
     v(cameraPath, {"camera-path", "Camera motion: a JSON keyframe file, or 'orbit'; empty = still", {}, Apply::Reload});

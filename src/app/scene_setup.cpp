@@ -66,6 +66,7 @@ Setup loadSetup(const SceneOptions& options) {
   if (!options.environment.empty()) setup.scene.environment = environment * options.environmentIntensity;
   setup.scene.environmentMap = map;
   setup.scene.environmentVisible = options.environmentVisible;
+  setup.scene.environmentSampling = options.environmentSampling;
   const bool environmentLights = map ? !map->black() : setup.scene.environment != glm::vec3(0.0f);
   if (setup.scene.emissiveTriangles.empty() && setup.scene.punctualLights.empty() && !environmentLights) {
     log::warn("{}: the scene has no lights; it renders black unless lit by --environment (e.g. --environment 1)",

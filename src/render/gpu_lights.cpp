@@ -114,6 +114,15 @@ GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const st
   info.maxLod = 0.0f;
   vk::check(vkCreateSampler(ctx.device(), &info, nullptr, &m_environmentSampler), "vkCreateSampler");
   std::vector<shared::AliasEntry> texelTable = map->aliasTable();
+  if (scene.environmentSampling == scene::EnvironmentSampling::Uniform && !texelTable.empty()) {
+    // Texel weights = solid angle: P_i / Omega_i = 1 / (4 pi) everywhere, the uniform sphere.
+    std::vector<float> solidAngles(size_t(width) * height);
+    for (uint32_t y = 0; y < height; ++y) {
+      const float omega = shared::environmentTexelSolidAngle(width, height, y);
+      for (uint32_t x = 0; x < width; ++x) solidAngles[size_t(y) * width + x] = omega;
+    }
+    texelTable = scene::buildAliasTable(solidAngles);
+  }
   if (texelTable.empty()) texelTable.push_back(shared::AliasEntry{});  // a black map: never sampled
   m_environmentAlias = vk::uploadBuffer(ctx, texelTable.data(), texelTable.size() * sizeof(texelTable[0]),
                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "environment alias table");

@@ -121,6 +121,11 @@ struct Camera {
   float zfar = 0.0f;            // 0 = infinite
 };
 
+// How the environment's directions are drawn: from its per-texel alias table (density
+// proportional to filtered luminance x solid angle), or uniformly over the sphere (the same
+// table with weights = solid angle only: density 1 / (4 pi); for comparisons).
+enum class EnvironmentSampling { Importance, Uniform };
+
 struct Scene {
   std::string source;  // file path or builtin name
   std::vector<Mesh> meshes;
@@ -140,6 +145,7 @@ struct Scene {
   std::shared_ptr<EnvironmentMap> environmentMap;
   // Whether primary rays that miss see the environment (--environment-visible); it lights either way.
   bool environmentVisible = true;
+  EnvironmentSampling environmentSampling = EnvironmentSampling::Importance;  // --environment-sampling
 
   size_t triangleCount() const;  // over instances
   Bounds bounds() const;         // world space at frame 0

@@ -3,7 +3,11 @@
 // rotation, the hidden background, and bad map files on the command line. Test maps come from
 // tests/common/environment_test_maps.h; tolerances come from the spread of independent batches
 // (4 standard errors of their mean, plus 0.2 % for float sums).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -15,6 +19,7 @@
 
 #include "common/environment_test_maps.h"
 #include "common/run_command.h"
+#include "core/metrics.h"
 #include "gpu_test_util.h"
 #include "scene/environment_map.h"
 
@@ -215,6 +220,23 @@ TEST_F(EnvironmentGpu, SunDiscOverLambertPlaneInRestir) {
   EXPECT_NEAR(m.mean, d.expected(), 4.0 * m.se + 2e-3 * d.expected());
 }
 
+// --environment-sampling uniform draws directions uniformly over the sphere (density 1 / (4 pi))
+// from the same map: the same expected value, far more noise with the sun at 2 % of the
+// hemisphere (the standard error of 8 batches at least twice the importance-sampled one).
+TEST_F(EnvironmentGpu, SunDiscWithUniformSamplingIsUnbiasedButNoisier) {
+  const SunDisc d;
+  scene::Scene s = planeFacing({0, 1, 0});
+  s.environmentMap = makeMap(d.width, d.height, d.texels());
+  const MeanSe importance = referenceMean(s, cameraFor({0, 1, 0}), 8, 8);
+  s.environmentSampling = scene::EnvironmentSampling::Uniform;
+  const MeanSe uniform = referenceMean(s, cameraFor({0, 1, 0}), 8, 8);
+  std::cout << fmt::format("sun disc, reference, uniform sampling: {:.5f} +- {:.5f}; importance {:.5f} +- {:.5f} "
+                           "(expected {:.5f})\n",
+                           uniform.mean, uniform.se, importance.mean, importance.se, d.expected());
+  EXPECT_NEAR(uniform.mean, d.expected(), 4.0 * uniform.se + 2e-3 * d.expected());
+  EXPECT_GT(uniform.se, 2.0 * importance.se);
+}
+
 // ---- Rotation ----------------------------------------------------------------------------------
 
 // A sun on the horizon in the map's centre column (map direction -Z) over a constant sky, and a
@@ -302,6 +324,125 @@ TEST_F(EnvironmentGpu, HiddenBackgroundIsBlackAndLightsTheSame) {
     }
     EXPECT_GT(sky, 0u);
     EXPECT_GT(plane, 0u);
+  }
+}
+
+// ---- Importance against uniform sampling at equal time (docs/quality.md) ----------------------
+
+// A Lambert ground (albedo 0.5) with six box occluders under a high-contrast map: a sky of 0.3 to
+// 0.8 and a sun of radius 0.02 rad at 35 degrees elevation, 4000 times the sky (a 1024 x 512
+// map). Reference: reference mode with importance sampling, RESTIR_ENV_QUALITY_REF samples per
+// pixel (default 512), its own relMSE estimated from its first half against the whole. Measured:
+// one real-time frame (ReSTIR spatiotemporal, the defaults, after 7 frames of history at a still
+// camera) and one reference-mode frame of 4 spp, each with --environment-sampling importance and
+// uniform: relMSE against the reference, wall-clock ms per frame (lavapipe), and the ratio.
+// Size RESTIR_ENV_QUALITY_SIZE (WxH, default 256x144). Run with --gtest_also_run_disabled_tests.
+uint32_t envUint(const char* name, uint32_t fallback) {
+  const char* v = std::getenv(name);
+  return v ? uint32_t(std::stoul(v)) : fallback;
+}
+
+TEST(EnvironmentQuality, DISABLED_ImportanceAgainstUniformSampling) {
+  uint32_t W = 256, H = 144;
+  if (const char* size = std::getenv("RESTIR_ENV_QUALITY_SIZE")) {
+    ASSERT_EQ(std::sscanf(size, "%ux%u", &W, &H), 2) << "RESTIR_ENV_QUALITY_SIZE=WxH";
+  }
+  const uint32_t refSpp = envUint("RESTIR_ENV_QUALITY_REF", 512);
+  TestScene t;
+  t.addQuad({0, 0, 0}, {20, 0, 0}, {0, 0, 20}, makeMaterial({0.5f, 0.5f, 0.5f, 1.0f}, 1.0f, 0.0f));
+  scene::Mesh boxes;
+  boxes.name = "occluders";
+  scene::Primitive prim;
+  for (int i = 0; i < 6; ++i) {
+    const glm::vec3 centre(-3.0f + 1.3f * float(i), 0.5f + 0.15f * float(i % 3), -1.0f - 0.8f * float(i % 2));
+    scene::appendBox(prim, centre, glm::vec3(0.35f, 0.5f + 0.15f * float(i % 3), 0.35f), /*inward=*/false);
+  }
+  prim.material = uint32_t(t.scene.materials.size());
+  t.scene.materials.push_back(makeMaterial({0.7f, 0.7f, 0.7f, 1.0f}, 1.0f, 0.0f));
+  boxes.primitives.push_back(std::move(prim));
+  t.scene.meshes.push_back(std::move(boxes));
+  scene::Instance inst;
+  inst.name = "occluders";
+  inst.mesh = uint32_t(t.scene.meshes.size() - 1);
+  t.scene.instances.push_back(inst);
+  SkyWithSun f;
+  f.zenith = glm::vec3(0.3f);
+  f.horizon = glm::vec3(0.8f);
+  f.ground = glm::vec3(0.3f);
+  const float elevation = glm::radians(35.0f);
+  f.sunDirection = glm::normalize(glm::vec3(0.6f * std::cos(elevation), std::sin(elevation), -0.8f * std::cos(elevation)));
+  f.sunAngularRadius = 0.02f;
+  f.sunRadiance = glm::vec3(2000.0f);
+  t.scene.environmentMap = makeMap(1024, 512, rasterizeMap(1024, 512, f));
+  const scene::Camera cam = lookAt({0.0f, 4.0f, 6.0f}, {0.0f, 0.0f, -1.0f}, glm::radians(45.0f));
+  render::FrameInput in;
+  in.camera = in.prevCamera = cam;
+
+  render::RendererSettings rs;
+  rs.width = W;
+  rs.height = H;
+  rs.direct.lambertOnly = true;
+  rs.indirect.bounces = 2;
+  auto referenceImage = [&](const scene::Scene& s, uint32_t spp, ImageF* half) {
+    render::RendererSettings r = rs;
+    r.mode = render::RenderMode::Reference;
+    render::Renderer renderer(gpuContext(), s, r);
+    for (uint32_t done = 0; done < spp; done += 16) {
+      renderer.renderReference(in, std::min(16u, spp - done));
+      if (half && done + 16 == spp / 2) *half = renderer.readback(Aov::Color);
+    }
+    return renderer.readback(Aov::Color);
+  };
+  ImageF half;
+  const ImageF reference = referenceImage(t.scene, refSpp, &half);
+  const double referenceError = compareImages(half, reference).relMse;
+  std::cout << fmt::format("environment quality {}x{}: reference {} spp, its own relMSE ~{:.3g} (half vs all)\n", W,
+                           H, refSpp, referenceError);
+  struct Row {
+    double relMse = 0.0, ms = 0.0;
+  };
+  auto measure = [&](scene::EnvironmentSampling sampling, bool realtime) {
+    scene::Scene s = t.scene;
+    s.environmentSampling = sampling;
+    render::RendererSettings r = rs;
+    if (!realtime) r.mode = render::RenderMode::Reference;
+    render::Renderer renderer(gpuContext(), s, r);
+    Row row;
+    if (realtime) {
+      for (uint32_t frame = 0; frame < 7; ++frame) {
+        in.frameIndex = frame;
+        renderer.render(in);
+      }
+      in.frameIndex = 7;
+    } else {
+      renderer.renderReference(in, 1);  // compiles and warms up; restarted below by a camera change
+      render::FrameInput other = in;
+      other.camera.position.x += 1e-3f;
+      renderer.renderReference(other, 1);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    if (realtime) {
+      renderer.render(in);
+    } else {
+      renderer.renderReference(in, 4);
+    }
+    const ImageF img = renderer.readback(Aov::Color);
+    row.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    row.relMse = compareImages(img, reference).relMse;
+    return row;
+  };
+  for (bool realtime : {true, false}) {
+    const Row imp = measure(scene::EnvironmentSampling::Importance, realtime);
+    const Row uni = measure(scene::EnvironmentSampling::Uniform, realtime);
+    // Equal time: relMSE falls as 1 / samples, so a mode that takes longer is charged its ratio.
+    const double slowest = std::max(imp.ms, uni.ms);
+    const double impEqual = imp.relMse * imp.ms / slowest, uniEqual = uni.relMse * uni.ms / slowest;
+    std::cout << fmt::format("{}: importance relMSE {:.4g} ({:.0f} ms), uniform {:.4g} ({:.0f} ms); equal time "
+                             "{:.4g} vs {:.4g}, uniform / importance {:.3g}\n",
+                             realtime ? "restir frame" : "reference 4 spp", imp.relMse, imp.ms, uni.relMse, uni.ms,
+                             impEqual, uniEqual, uniEqual / impEqual);
+    EXPECT_LT(imp.relMse, uni.relMse);
+    EXPECT_GT(imp.relMse, referenceError) << "the reference is not converged enough to rank the two";
   }
 }
 
