@@ -140,10 +140,10 @@ class EnvironmentGpu : public GpuTest {};
 
 // ---- A constant map is the constant environment ---------------------------------------------
 
-// A 16 x 8 map of constant L and --environment L (a 1x1 map on the GPU) both give the plane
-// rho L (reference mode and ReSTIR, each within 4 standard errors of the batch means plus 0.2 %),
-// and the background seen directly is L exactly where both look the map up (the filtered
-// constant, to float rounding).
+// A 16 x 8 map file (.exr, float32) of constant L and --environment L (a 1x1 map on the GPU)
+// both give the plane rho L (reference mode and ReSTIR, each within 4 standard errors of the
+// batch means plus 0.2 %), and the background seen directly is L where both look the map up
+// (the filtered constant, to float rounding).
 TEST_F(EnvironmentGpu, ConstantMapEqualsConstantEnvironment) {
   const float L = 1.5f;
   const double expected = double(kRho) * L;
@@ -151,10 +151,12 @@ TEST_F(EnvironmentGpu, ConstantMapEqualsConstantEnvironment) {
   scene::Scene constant = planeFacing(up);
   constant.environment = glm::vec3(L);
   scene::Scene mapped = planeFacing(up);
-  mapped.environmentMap = makeMap(16, 8, std::vector<glm::vec3>(16 * 8, glm::vec3(L)));
+  const std::string file = (tempDir() / "constant.exr").string();
+  writeExrFile(file, 16, 8, std::vector<glm::vec3>(16 * 8, glm::vec3(L)));
+  mapped.environmentMap = std::make_shared<scene::EnvironmentMap>(scene::loadEnvironmentMap(file));
   const scene::Camera cam = cameraFor(up);
   for (const scene::Scene* s : {&constant, &mapped}) {
-    const char* name = s == &constant ? "constant" : "16x8 map";
+    const char* name = s == &constant ? "constant" : "16x8 map file";
     const MeanSe ref = referenceMean(*s, cam, 4, 8);
     const MeanSe rt = realtimeMean(*s, cam, restirSettings(), 8);
     std::cout << fmt::format("{}: reference {:.5f} +- {:.5f}, restir {:.5f} +- {:.5f} (expected {:.5f})\n", name,
