@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "../../shaders/shared/scene_types.h"
+#include "scene/environment_map.h"
 
 namespace restir::scene {
 
@@ -119,6 +121,11 @@ struct Camera {
   float zfar = 0.0f;            // 0 = infinite
 };
 
+// How the environment's directions are drawn: from its per-texel alias table (density
+// proportional to filtered luminance x solid angle), or uniformly over the sphere (the same
+// table with weights = solid angle only: density 1 / (4 pi); for comparisons).
+enum class EnvironmentSampling { Importance, Uniform };
+
 struct Scene {
   std::string source;  // file path or builtin name
   std::vector<Mesh> meshes;
@@ -130,9 +137,15 @@ struct Scene {
   std::vector<EmissiveTriangle> emissiveTriangles;
   std::vector<Camera> cameras;  // in glTF order; may be empty
   std::vector<std::string> warnings;
-  // Constant radiance arriving from every direction (--environment; glTF has no environment).
-  // Zero: none. Background pixels show it; it lights the scene as a light of its own.
+  // Constant radiance arriving from every direction (--environment L or R,G,B; glTF has no
+  // environment). Zero: none. Used when environmentMap is empty (the GPU then holds it as a 1x1
+  // map). Background pixels show the environment; it lights the scene as a light of its own.
   glm::vec3 environment{0.0f};
+  // An HDR map (--environment PATH.hdr|.exr) with its rotation and intensity; replaces `environment`.
+  std::shared_ptr<EnvironmentMap> environmentMap;
+  // Whether primary rays that miss see the environment (--environment-visible); it lights either way.
+  bool environmentVisible = true;
+  EnvironmentSampling environmentSampling = EnvironmentSampling::Importance;  // --environment-sampling
 
   size_t triangleCount() const;  // over instances
   Bounds bounds() const;         // world space at frame 0
