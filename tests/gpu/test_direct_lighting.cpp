@@ -813,10 +813,16 @@ TEST_F(DirectShadowBias, BiasedLosesEnergyOnlyNearTheShadowEdge) {
   ShadowScene sc;
   const uint32_t W = kBiasSize, H = kBiasSize;
   ImageF biased, unbiased;
-  const render::RendererSettings rsBiased = settingsFor(W, H, kRestirBiased, true);
+  // A fixed 32 px radius (the 1080p default, an eighth of this image) so the band near the shadow
+  // holds enough pixels to measure; with the image-scaled default (4.3 px here) biased and
+  // unbiased agreed to 1e-4 on every lit pixel (440 within the band).
+  render::RendererSettings rsBiased = settingsFor(W, H, kRestirBiased, true);
+  rsBiased.direct.spatialRadius = 32.0f;
+  render::RendererSettings rsUnbiased = settingsFor(W, H, kRestirUnbiased, true);
+  rsUnbiased.direct.spatialRadius = 32.0f;
   renderStill(sc.t.scene, sc.cam, rsBiased, 0, 2,
               [&](const render::Renderer& r, uint32_t) { biased = r.readback(Aov::Direct); });
-  renderStill(sc.t.scene, sc.cam, settingsFor(W, H, kRestirUnbiased, true), 0, 2,
+  renderStill(sc.t.scene, sc.cam, rsUnbiased, 0, 2,
               [&](const render::Renderer& r, uint32_t) { unbiased = r.readback(Aov::Direct); });
   // Ground metres per pixel: the camera at z = 5 sees 5 m across the ground (tan(fov / 2) = 0.5).
   const double metresPerPixel = 5.0 / W;
