@@ -15,6 +15,7 @@
 
 #include "common/test_paths.h"
 #include "core/metrics.h"
+#include "common/converged_image.h"
 #include "gpu_test_util.h"
 #include "scene/loader.h"
 
@@ -427,46 +428,7 @@ INSTANTIATE_TEST_SUITE_P(SharedScenes, ReferenceVsCyclesPrincipled,
                                            "NormalTangentMirrorTest", "NormalTangentTest", "TextureCoordinateTest"),
                          [](const auto& p) { return std::string(p.param); });
 
-// ---- Real time converges to the reference -----------------------------------------------------
-
-struct Converged {
-  ImageF mean;
-  std::vector<double> varianceOfMean;  // per pixel and RGB channel
-};
-
-// Per pixel and channel: mean and variance of the mean over B independent estimates.
-Converged fromBatches(const std::vector<ImageF>& batches) {
-  const uint32_t w = batches[0].width, h = batches[0].height;
-  Converged c;
-  c.mean = ImageF(w, h);
-  c.varianceOfMean.assign(size_t(w) * h * 3, 0.0);
-  const double B = double(batches.size());
-  for (size_t p = 0; p < size_t(w) * h; ++p) {
-    for (size_t ch = 0; ch < 3; ++ch) {
-      double s = 0.0, s2 = 0.0;
-      for (const ImageF& b : batches) {
-        const double v = b.rgba[p * 4 + ch];
-        s += v;
-        s2 += v * v;
-      }
-      const double m = s / B;
-      c.mean.rgba[p * 4 + ch] = float(m);
-      c.varianceOfMean[p * 3 + ch] = std::max(0.0, (s2 - B * m * m) / (B - 1)) / B;
-    }
-    c.mean.rgba[p * 4 + 3] = 1.0f;
-  }
-  return c;
-}
-
-double expectedRelMse(const Converged& a, const Converged& b) {
-  double sum = 0.0;
-  for (size_t p = 0; p < size_t(b.mean.width) * b.mean.height; ++p)
-    for (size_t ch = 0; ch < 3; ++ch) {
-      const double ref = b.mean.rgba[p * 4 + ch];
-      sum += (a.varianceOfMean[p * 3 + ch] + b.varianceOfMean[p * 3 + ch]) / (ref * ref + kRelMseEpsilon);
-    }
-  return sum / (double(b.mean.width) * b.mean.height * 3);
-}
+// ---- Real time converges to the reference (Converged: common/converged_image.h) -----------------
 
 double imageMeanSe(const Converged& c) {
   double v = 0.0;

@@ -19,6 +19,7 @@
 #include "common/run_command.h"
 #include "common/test_paths.h"
 #include "core/metrics.h"
+#include "common/converged_image.h"
 #include "gpu_test_util.h"
 #include "scene/camera_path.h"
 #include "scene/loader.h"
@@ -42,44 +43,6 @@ MeanSe meanSe(const std::vector<double>& v) {
   return r;
 }
 
-// Per pixel and channel: mean over batches, and the variance of that mean from their spread.
-struct Converged {
-  ImageF mean;
-  std::vector<double> varianceOfMean;
-};
-Converged fromBatches(const std::vector<ImageF>& batches) {
-  const uint32_t w = batches[0].width, h = batches[0].height;
-  Converged c;
-  c.mean = ImageF(w, h);
-  c.varianceOfMean.assign(size_t(w) * h * 3, 0.0);
-  const double B = double(batches.size());
-  for (size_t p = 0; p < size_t(w) * h; ++p) {
-    for (size_t ch = 0; ch < 3; ++ch) {
-      double s = 0.0, s2 = 0.0;
-      for (const ImageF& b : batches) {
-        const double v = b.rgba[p * 4 + ch];
-        s += v;
-        s2 += v * v;
-      }
-      const double m = s / B;
-      c.mean.rgba[p * 4 + ch] = float(m);
-      c.varianceOfMean[p * 3 + ch] = std::max(0.0, (s2 - B * m * m) / (B - 1)) / B;
-    }
-    c.mean.rgba[p * 4 + 3] = 1.0f;
-  }
-  return c;
-}
-
-// E[relMSE] of two independent unbiased estimates of one image.
-double expectedRelMse(const Converged& a, const Converged& b) {
-  double sum = 0.0;
-  for (size_t p = 0; p < size_t(b.mean.width) * b.mean.height; ++p)
-    for (size_t ch = 0; ch < 3; ++ch) {
-      const double ref = b.mean.rgba[p * 4 + ch];
-      sum += (a.varianceOfMean[p * 3 + ch] + b.varianceOfMean[p * 3 + ch]) / (ref * ref + kRelMseEpsilon);
-    }
-  return sum / (double(b.mean.width) * b.mean.height * 3);
-}
 
 // What B independent batches of L frames of one indirect mode give: per batch the mean over its
 // frames of the indirect and direct AOVs.
