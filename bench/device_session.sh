@@ -52,6 +52,14 @@ print(f"{name}: total {j['total_median_ms']:.3f} ms | {parts}{extra}{mem}")
 PY
 }
 
+mkdir -p "$FINAL"
+pack() {
+  for d in "$OUT"/*/; do
+    [ -d "$d" ] && tar -C "$OUT" -czf "$FINAL/$(basename "$d").tar.gz" "$(basename "$d")"
+  done
+  cp "$OUT"/*.txt "$FINAL"/ 2>/dev/null
+}
+
 for stage in "$@"; do
   echo "== $stage $(date +%T)" | tee -a "$SUMMARY"
   case $stage in
@@ -94,11 +102,7 @@ for stage in "$@"; do
       tail -n 20 "$OUT/gi/gi.log" >> "$SUMMARY" ;;
     *) echo "unknown stage $stage" >> "$SUMMARY" ;;
   esac
+  pack  # after every stage: a call killed at its time limit still returns the finished stages
 done
-mkdir -p "$FINAL"
-for d in "$OUT"/*/; do
-  [ -d "$d" ] && tar -C "$OUT" -czf "$FINAL/$(basename "$d").tar.gz" "$(basename "$d")"
-done
-cp "$OUT"/*.txt "$FINAL"/ 2>/dev/null
 cat "$FINAL/gpu.txt"
 cat "$SUMMARY"
