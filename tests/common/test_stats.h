@@ -1,7 +1,8 @@
-// Statistics shared by the CPU tests.
+// Statistics shared by the CPU and GPU tests.
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 namespace restir::test {
 
@@ -28,5 +29,15 @@ struct MeanVar {
   double variance() const { return n > 1 ? m2 / (n - 1) : 0.0; }
   double standardError() const { return std::sqrt(variance() / n); }
 };
+
+// Mean and standard error of independent samples (at least two).
+struct MeanSe {
+  double mean = 0.0, se = 0.0;
+};
+inline MeanSe meanSe(const std::vector<double>& v) {
+  MeanVar mv;
+  for (double x : v) mv.add(x);
+  return {mv.mean, mv.standardError()};
+}
 
 }  // namespace restir::test

@@ -19,6 +19,7 @@
 
 #include "common/environment_test_maps.h"
 #include "common/run_command.h"
+#include "common/test_stats.h"
 #include "core/metrics.h"
 #include "gpu_test_util.h"
 #include "scene/environment_map.h"
@@ -31,18 +32,6 @@ using render::Aov;
 constexpr double kPiD = 3.14159265358979323846;
 constexpr float kRho = 0.5f;     // the plane's albedo (Lambert lobe only)
 constexpr uint32_t kSize = 32;   // image side (px)
-
-struct MeanSe {
-  double mean = 0.0, se = 0.0;
-};
-MeanSe meanSe(const std::vector<double>& v) {
-  MeanSe r;
-  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-  double s = 0.0;
-  for (double x : v) s += (x - r.mean) * (x - r.mean);
-  r.se = std::sqrt(s / double(v.size() - 1) / double(v.size()));
-  return r;
-}
 
 std::filesystem::path tempDir() {
   auto dir = std::filesystem::temp_directory_path() / ("restir_envgpu_" + std::to_string(::getpid()));

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/test_paths.h"
+#include "common/test_stats.h"
 #include "core/metrics.h"
 #include "common/converged_image.h"
 #include "gpu_test_util.h"
@@ -26,18 +27,6 @@ using render::Aov;
 
 
 
-// Mean and standard error of independent samples.
-struct MeanSe {
-  double mean = 0.0, se = 0.0;
-};
-MeanSe meanSe(const std::vector<double>& v) {
-  MeanSe r;
-  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-  double s = 0.0;
-  for (double x : v) s += (x - r.mean) * (x - r.mean);
-  r.se = std::sqrt(s / double(v.size() - 1) / double(v.size()));
-  return r;
-}
 
 // ---- Furnace ----------------------------------------------------------------------------------
 

@@ -18,6 +18,7 @@
 
 #include "common/run_command.h"
 #include "common/test_paths.h"
+#include "common/test_stats.h"
 #include "core/metrics.h"
 #include "common/converged_image.h"
 #include "gpu_test_util.h"
@@ -29,19 +30,6 @@ namespace {
 
 using render::Aov;
 
-// Mean and standard error of independent samples.
-struct MeanSe {
-  double mean = 0.0, se = 0.0;
-};
-MeanSe meanSe(const std::vector<double>& v) {
-  MeanSe r;
-  for (double x : v) r.mean += x;
-  r.mean /= double(v.size());
-  double s = 0.0;
-  for (double x : v) s += (x - r.mean) * (x - r.mean);
-  r.se = std::sqrt(s / double(v.size() - 1) / double(v.size()));
-  return r;
-}
 
 
 // What B independent batches of L frames of one indirect mode give: per batch the mean over its
@@ -364,9 +352,8 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       rs.direct.mode = passes::DirectMode::Restir;
       rs.denoise.mode = passes::DenoiseMode::Svgf;
       QualityFrame q[2];
-      for (int m = 0; m < 2; ++m) {
-        rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
-        render::Renderer r(gpuContext(), s, rs);
+      // Frames 0..last of one indirect mode; the renderer is left at the last one.
+      const auto renderFrames = [&](render::Renderer& r) {
         for (uint32_t f = 0; f <= last; ++f) {
           render::FrameInput in;
           in.camera = cameraAt(f);
@@ -375,6 +362,11 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
           in.frameIndex = f;
           r.render(in);
         }
+      };
+      for (int m = 0; m < 2; ++m) {
+        rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
+        render::Renderer r(gpuContext(), s, rs);
+        renderFrames(r);
         const ImageF ind = r.readback(Aov::Indirect);
         EXPECT_TRUE(allFinite(ind));
         q[m].indirectRelMse = compareImages(ind, refIndirect).relMse;
@@ -385,14 +377,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       for (int m = 0; m < 2; ++m) {
         rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
         render::Renderer r(gpuContext(), s, rs);
-        for (uint32_t f = 0; f <= last; ++f) {
-          render::FrameInput in;
-          in.camera = cameraAt(f);
-          in.prevCamera = cameraAt(f == 0 ? 0 : f - 1);
-          in.frame = moving ? float(f) : float(last);
-          in.frameIndex = f;
-          r.render(in);
-        }
+        renderFrames(r);
         q[m].rawRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
       }
       const std::string line = fmt::format(
