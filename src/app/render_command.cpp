@@ -72,6 +72,14 @@ nlohmann::json memoryJson(const vk::MemoryTracker& m) {
 }
 
 // Facts of the run (scene statistics, device) and `settings`, every value the frame was made with.
+// The environment's average radiance over the sphere (W sr^-1 m^-2 per channel): the constant
+// itself, or intensity x the map's solid-angle-weighted mean; zero without an environment.
+nlohmann::json environmentRadianceJson(const scene::Scene& s) {
+  glm::vec3 l = s.environment;
+  if (s.environmentMap) l = s.environmentMap->intensity() * s.environmentMap->averageRadiance();
+  return {l.x, l.y, l.z};
+}
+
 nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setup& setup, const vk::Context& ctx,
                          const render::Renderer& renderer) {
   const auto& st = renderer.gpuScene().stats();
@@ -92,7 +100,7 @@ nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setu
       {"blas_bytes_uncompacted", st.blasBytesUncompacted},
       {"geometry_bytes", st.geometryBytes},
       {"scene_load_s", setup.loadSeconds},
-      {"environment_radiance", {setup.scene.environment.x, setup.scene.environment.y, setup.scene.environment.z}},
+      {"environment_radiance", environmentRadianceJson(setup.scene)},
       {"reference_samples", renderer.referenceSamples()},
       {"reference_batch", renderer.referenceBatchSize()},
       {"settings", settingsJson(frame)},

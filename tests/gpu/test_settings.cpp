@@ -15,6 +15,7 @@
 #include "app/cli.h"
 #include "app/settings_io.h"
 #include "app/viewer/settings_panel.h"
+#include "common/environment_test_maps.h"
 #include "common/run_command.h"
 #include "core/error.h"
 
@@ -187,6 +188,30 @@ TEST(Settings, StatsJsonRecordsEverySettingOfTheFrame) {
   for (const settings::Info& info : frame) {
     EXPECT_EQ(leaves.count(std::string(info.name)), 1u) << "settings JSON lacks " << info.name;
   }
+  std::filesystem::remove_all(dir);
+}
+
+// meta.environment_radiance is the environment's mean radiance over the sphere, for a map too
+// (intensity x its solid-angle-weighted mean): a constant map of 2 at intensity 1.5 gives 3.
+TEST(Settings, StatsJsonGivesTheEnvironmentsMeanRadiance) {
+  const auto dir = std::filesystem::temp_directory_path() / ("restir_envstats_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string map = (dir / "two.exr").string();
+  writeExrFile(map, 16, 8, std::vector<glm::vec3>(16 * 8, glm::vec3(2.0f)));
+  const auto radiance = [&](const std::string& environment) {
+    const std::string stats = (dir / "stats.json").string();
+    const RunResult r = runCommand(std::string(RESTIR_BINARY) + " render --width 8 --height 8 --quiet --environment " +
+                                   environment + " --out " + (dir / "x.exr").string() + " --stats " + stats);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    std::ifstream in(stats);
+    return nlohmann::json::parse(in)["meta"]["environment_radiance"].get<std::vector<double>>();
+  };
+  for (double c : radiance(map + " --environment-intensity 1.5")) EXPECT_NEAR(c, 3.0, 1e-5);
+  const std::vector<double> constant = radiance("0.5,0.25,1");
+  ASSERT_EQ(constant.size(), 3u);
+  EXPECT_DOUBLE_EQ(constant[0], 0.5);
+  EXPECT_DOUBLE_EQ(constant[1], 0.25);
+  EXPECT_DOUBLE_EQ(constant[2], 1.0);
   std::filesystem::remove_all(dir);
 }
 
