@@ -10,13 +10,7 @@ B=$2
 WANT=${3:-all}
 OUT=${OUT:-out/device-ab}
 mkdir -p "$OUT/runs"
-if ! ldconfig -p | grep -q libvulkan.so.1; then
-  for f in .gl/*.deb; do dpkg -x "$f" /; done
-  ldconfig
-fi
-if [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-fi
+. "$(dirname "$0")/device_env.sh"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$OUT/gpu.txt" 2>&1 || true
 FRAMES=${FRAMES:-200}
 SIZE=${SIZE:---width 1920 --height 1080}

@@ -21,13 +21,7 @@ OUT=$(mktemp -d /tmp/device_session.XXXX)
 SHARED=${SHARED:-$PWD/.gpu/shared}
 export RESTIR_SHARED_DIR=$SHARED SHARED
 mkdir -p "$OUT"
-if ! ldconfig -p | grep -q libvulkan.so.1; then
-  for f in .gl/*.deb; do dpkg -x "$f" /; done
-  ldconfig
-fi
-if [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ]; then
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-fi
+. bench/device_env.sh
 BIN=.gpu/restir-headless
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader > "$OUT/gpu.txt" 2>&1 || true
 git rev-parse --short HEAD > "$OUT/commit.txt" 2>/dev/null || true
