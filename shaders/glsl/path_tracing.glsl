@@ -14,6 +14,7 @@
 #include "shared/shadow_ray.h"
 #include "glsl/gbuffer_access.glsl"
 #include "glsl/scene_access.glsl"
+#include "glsl/ray_counter.glsl"
 #include "passes/indirect/indirect_io.h"
 #include "passes/restir/restir_io.h"
 
@@ -63,6 +64,7 @@ PathVertex vertexFromHit(SurfaceHit h, vec3 rayDirection) {
 bool traceShadow(PathVertex v, vec3 wi, float dist) {
   ShadowRay ray = shadowRayTo(v.position, v.geoNormal, wi, dist);
   shadowVisible = 0u;
+  countRay();
   traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0,
               kPathMissShadow, ray.origin, 0.0, ray.direction, ray.tMax, kPayloadShadow);
   return shadowVisible != 0u;
@@ -72,6 +74,7 @@ bool traceShadow(PathVertex v, vec3 wi, float dist) {
 // the same geometry). False on a miss (black background).
 bool traceBounce(PathVertex v, vec3 wi) {
   payload.hitT = -1.0;
+  countRay();
   traceRayEXT(uTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, kPathMissBounce, offsetRayOrigin(v.position, v.geoNormal),
               0.0, wi, 1e30, kPayloadPrimary);
   return payload.hitT >= 0.0;

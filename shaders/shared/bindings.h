@@ -26,7 +26,8 @@ RT_CONST uint kSceneBindingEnvironmentMap = 7u;    // sampler2D: the environment
                                                    // linear filtering, u repeats, v clamps; 1x1 black: none)
 RT_CONST uint kSceneBindingEnvironmentAlias = 8u;  // AliasEntry[]: one per map texel (1 dummy entry when black)
 RT_CONST uint kSceneBindingEnvironmentInfo = 9u;   // EnvironmentMapInfo (shared/environment.h)
-RT_CONST uint kSceneBindingTextures = 10u;   // sampler2D[] (bindless, variable count: the last binding)
+RT_CONST uint kSceneBindingRayCounters = 10u;  // uint[kRayCounterSlots]: rays traced per pass (shared/ray_counters.h)
+RT_CONST uint kSceneBindingTextures = 11u;   // sampler2D[] (bindless, variable count: the last binding)
 
 // ---- Sets 1 and 2: the G-buffer (render/gbuffer.h), all targets rgba32f storage images -------------
 RT_CONST uint kGBufferBindingFrame = 0u;     // uniform FrameConstants
@@ -54,6 +55,7 @@ struct FrameConstants {
   uint frameIndex;
   vec3 environmentBackground;  // scale of the environment radiance primary rays that miss see:
                                // 1 (--environment-visible on) or 0 (off: black, lighting unchanged)
+  uint countRays;              // 1: every traced ray is counted (shared/ray_counters.h); 0 off
 };
 
 RT_END_NAMESPACE

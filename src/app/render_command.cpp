@@ -148,6 +148,12 @@ nlohmann::json traceLimits(render::Renderer& renderer, const Setup& setup, const
     for (uint32_t f = 0; f < 5; ++f) renderFrame(renderer, setup, options.warmup + options.frames + f);
     renderer.clearTimings();
     for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, options.warmup + options.frames + 5 + f);
+    // One more frame with the ray counters on: they must agree with the output image.
+    renderer.takeRayCounts();
+    renderer.setRayCounting(true);
+    renderFrame(renderer, setup, options.warmup + 2 * options.frames + 5);
+    renderer.setRayCounting(false);
+    const auto counted = renderer.takeRayCounts();
     double ms = 0.0;
     for (const auto& t : renderer.timings()) {
       if (t.name == std::string("trace-") + name) ms = median(t.milliseconds);
@@ -155,12 +161,51 @@ nlohmann::json traceLimits(render::Renderer& renderer, const Setup& setup, const
     const ImageF traced = renderer.readbackImage(renderer.traceOnlyImage());
     double rays = 0.0;
     for (size_t p = 0; p < size_t(traced.width) * traced.height; ++p) rays += traced.rgba[p * 4] > 0.0f ? 1.0 : 0.0;
-    limits[name] = {{"rays", rays}, {"median_ms", ms}, {"grays_per_s", ms > 0.0 ? rays / (ms * 1e6) : 0.0}};
+    const double raysCounted = counted.count("trace-only") ? double(counted.at("trace-only")) : 0.0;
+    limits[name] = {{"rays", rays}, {"rays_counted", raysCounted}, {"median_ms", ms},
+                    {"grays_per_s", ms > 0.0 ? rays / (ms * 1e6) : 0.0}};
   }
   rs.traceOnly = passes::TraceOnly::Off;
   renderer.applySettings(rs);
   renderer.clearTimings();
   return limits;
+}
+
+// Rays per frame of each tracing pass (shared/ray_counters.h), counted over a few frames after
+// the measured ones: counting costs an atomic per ray, so it never runs in a timed frame.
+nlohmann::json raysPerFrame(render::Renderer& renderer, const Setup& setup, const BenchCommandOptions& options) {
+  constexpr uint32_t kCountedFrames = 4;
+  renderer.takeRayCounts();
+  renderer.setRayCounting(true);
+  const uint32_t first = options.warmup + options.frames;
+  for (uint32_t f = 0; f < kCountedFrames; ++f) renderFrame(renderer, setup, first + f);
+  renderer.setRayCounting(false);
+  nlohmann::json rays = nlohmann::json::object();
+  for (const auto& [scope, count] : renderer.takeRayCounts()) rays[scope] = double(count) / kCountedFrames;
+  return rays;
+}
+
+// Each tracing pass's rays per second (its rays per frame over its median time) as a fraction
+// of the bare trace of the same kind of ray on the same scene and camera (meta.trace_limits):
+// primary rays for the G-buffer, shadow rays for the passes that test visibility, random
+// (incoherent bounce) rays for the path tracers.
+nlohmann::json rayThroughput(const nlohmann::json& rays, const nlohmann::json& limits,
+                             const std::vector<PassTiming>& timings) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const PassTiming& t : timings) {
+    if (!rays.contains(t.name) || t.milliseconds.empty()) continue;
+    const bool primary = t.name == "gbuffer";
+    const bool paths = t.name == "indirect" || t.name == "gi-initial" || t.name == "reference";
+    const char* kind = primary ? "primary" : paths ? "random" : "shadow";
+    const double ms = median(t.milliseconds), perFrame = rays[t.name].get<double>();
+    const double grays = ms > 0.0 ? perFrame / (ms * 1e6) : 0.0;
+    nlohmann::json entry = {{"rays_per_frame", perFrame}, {"median_ms", ms}, {"grays_per_s", grays}, {"bare", kind}};
+    if (limits.contains(kind) && limits[kind]["grays_per_s"].get<double>() > 0.0) {
+      entry["fraction_of_bare"] = grays / limits[kind]["grays_per_s"].get<double>();
+    }
+    out[t.name] = entry;
+  }
+  return out;
 }
 
 }  // namespace
@@ -224,7 +269,11 @@ int runBench(const BenchCommandOptions& options) {
   nlohmann::json meta = statsMeta(options.frame, options.frames, setup, ctx, renderer);
   meta["warmup_frames"] = options.warmup;
   const std::vector<PassTiming> timings = renderer.timings();
-  if (options.traceLimits) meta["trace_limits"] = traceLimits(renderer, setup, options);
+  meta["rays_per_frame"] = raysPerFrame(renderer, setup, options);
+  if (options.traceLimits) {
+    meta["trace_limits"] = traceLimits(renderer, setup, options);
+    meta["ray_throughput"] = rayThroughput(meta["rays_per_frame"], meta["trace_limits"], timings);
+  }
   writeStatsJson(options.json, meta, timings);
   if (options.run.quiet) {
     checkValidation(ctx);
@@ -238,7 +287,15 @@ int runBench(const BenchCommandOptions& options) {
     std::printf("  %-12s median %8.4f ms  p90 %8.4f ms  (%zu frames)\n", p.name.c_str(), median(p.milliseconds),
                 percentile(p.milliseconds, 90.0), p.milliseconds.size());
   }
+  for (const auto& [scope, rays] : meta["rays_per_frame"].items()) {
+    std::printf("  %-12s %12.0f rays per frame\n", scope.c_str(), rays.get<double>());
+  }
   if (options.traceLimits) {
+    for (const auto& [pass, r] : meta["ray_throughput"].items()) {
+      std::printf("  %-12s %10.2f Mrays/s = %5.1f %% of bare %s\n", pass.c_str(), r["grays_per_s"].get<double>() * 1e3,
+                  r.contains("fraction_of_bare") ? r["fraction_of_bare"].get<double>() * 100.0 : 0.0,
+                  r["bare"].get<std::string>().c_str());
+    }
     for (const auto& [kind, limit] : meta["trace_limits"].items()) {
       std::printf("  bare %-7s %10.0f rays  median %8.4f ms  %10.2f Mrays/s\n", kind.c_str(), limit["rays"].get<double>(),
                   limit["median_ms"].get<double>(), limit["grays_per_s"].get<double>() * 1e3);

@@ -2,12 +2,14 @@
 #include "frame/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "shared/ray_counters.h"
 #include "vk/check.h"
 
 namespace restir::render {
@@ -184,6 +186,7 @@ shared::FrameConstants Renderer::frameConstants(const FrameInput& input, bool ji
   frame.jitter = jitter ? jitterOf(input.frameIndex) : glm::vec2(0.0f);
   frame.frameIndex = input.frameIndex;
   frame.environmentBackground = glm::vec3(m_scene.scene().environmentVisible ? 1.0f : 0.0f);
+  frame.countRays = m_countRays ? 1u : 0u;
   return frame;
 }
 
@@ -280,6 +283,35 @@ ImageF Renderer::readbackImage(const vk::Image& image) const {
   ImageF raw(w, h);
   std::memcpy(raw.rgba.data(), staging.mapped(), raw.rgba.size() * sizeof(float));
   return raw;
+}
+
+std::map<std::string, uint64_t> Renderer::takeRayCounts() {
+  // Timing scope of each slot, in shared/ray_counters.h's order.
+  static constexpr std::array<const char*, shared::kRayCounterSlots> kScopes = {
+      "gbuffer", "initial", "temporal", "spatial", "shade", "indirect", "reference",
+      "gi-initial", "gi-temporal", "gi-spatial", "gi-shade", "trace-only"};
+  const vk::Buffer& counters = m_scene.rayCounters();
+  vk::Buffer staging(m_ctx, counters.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback,
+                     "ray counter readback");
+  m_ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_ACCESS_SHADER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+    VkBufferCopy region{0, 0, counters.size()};
+    vkCmdCopyBuffer(cmd, counters.handle(), staging.handle(), 1, &region);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                      VK_ACCESS_TRANSFER_WRITE_BIT);
+    vkCmdFillBuffer(cmd, counters.handle(), 0, VK_WHOLE_SIZE, 0);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
+                      VK_ACCESS_HOST_READ_BIT | VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  });
+  std::array<uint32_t, shared::kRayCounterSlots> raw{};
+  std::memcpy(raw.data(), staging.mapped(), sizeof(raw));
+  std::map<std::string, uint64_t> counts;
+  for (uint32_t s = 0; s < shared::kRayCounterSlots; ++s) {
+    if (raw[s] > 0) counts[kScopes[s]] = raw[s];
+  }
+  return counts;
 }
 
 ImageF Renderer::readback(Aov aov) const {

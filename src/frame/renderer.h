@@ -4,6 +4,7 @@
 // ends both drive it.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,6 +86,13 @@ class Renderer {
   // --trace-only: the bare-trace pass's output (x > 0 where a ray was traced).
   const vk::Image& traceOnlyImage() const { return m_traceOnly.output(); }
 
+  // Ray counting (shared/ray_counters.h): while on, every ray a frame traces is counted in its
+  // pass's slot, at the cost of one atomic per ray (time frames with it off).
+  void setRayCounting(bool on) { m_countRays = on; }
+  // The rays traced since the last call (or construction) by the timing scope of the pass that
+  // traced them (the bare traces as "trace-only"), slots with none left out; zeroes the counters.
+  std::map<std::string, uint64_t> takeRayCounts();
+
   const std::vector<PassTiming>& timings() const { return m_timer.history(); }
   void clearTimings() { m_timer.clearHistory(); }
   const GpuScene& gpuScene() const { return m_scene; }
@@ -127,6 +135,7 @@ class Renderer {
   std::vector<Pass*> m_referenceFrame;  // the reference frame, in order
   std::vector<Pass*> m_traceFrame;      // --trace-only: the bare traces
   bool m_resetHistory = false;
+  bool m_countRays = false;
   float m_sceneDiagonal = 1.0f;  // of the scene's bounds: DenoiseSettings::cutDistance's unit
   shared::CameraData m_lastCamera{};  // to detect camera changes
   bool m_rendered = false;

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "shared/bindings.h"
+#include "shared/ray_counters.h"
 #include "vk/check.h"
 
 namespace restir::render {
@@ -228,6 +229,17 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
     m_lights = std::make_unique<GpuLights>(ctx, scene, m_tlasInstances);
   }
 
+  m_rayCounters = vk::Buffer(ctx, shared::kRayCounterSlots * sizeof(uint32_t),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             vk::MemoryUsage::DeviceLocal, "ray counters");
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    vkCmdFillBuffer(cmd, m_rayCounters.handle(), 0, VK_WHOLE_SIZE, 0);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
+                      VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  });
+
   // ---- The scene set ----------------------------------------------------------------------------
   const VkShaderStageFlags rayStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
                                        VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_MISS_BIT_KHR |
@@ -246,6 +258,7 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
           {shared::kSceneBindingEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, rayStages},
           {shared::kSceneBindingEnvironmentAlias, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingEnvironmentInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
+          {shared::kSceneBindingRayCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rayStages},
           {shared::kSceneBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16384, rayStages, true},
       },
       textureCount, "scene");
@@ -263,6 +276,7 @@ GpuScene::GpuScene(const vk::Context& ctx, const scene::Scene& scene) : m_ctx(ct
                     m_lights->environmentAlias().handle());
   m_set.writeBuffer(shared::kSceneBindingEnvironmentInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                     m_lights->environmentInfo().handle());
+  m_set.writeBuffer(shared::kSceneBindingRayCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_rayCounters.handle());
   m_set.writeSampledImages(shared::kSceneBindingTextures, imageInfos);
 }
 

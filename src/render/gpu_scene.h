@@ -42,6 +42,9 @@ class GpuScene {
   const std::vector<uint32_t>& tlasInstances() const { return m_tlasInstances; }
   const scene::Scene& scene() const { return m_scene; }
   const GpuLights& lights() const { return *m_lights; }
+  // kRayCounterSlots uints (shared/ray_counters.h), bound at kSceneBindingRayCounters, zero at
+  // creation; the Renderer counts rays into them on request and reads them back.
+  const vk::Buffer& rayCounters() const { return m_rayCounters; }
 
  private:
   const vk::Context& m_ctx;
@@ -58,6 +61,7 @@ class GpuScene {
   std::vector<uint32_t> m_tlasInstances;   // scene instance index of each TLAS instance
   std::unique_ptr<vk::Tlas> m_tlas;
   std::unique_ptr<GpuLights> m_lights;
+  vk::Buffer m_rayCounters;
   vk::DescriptorSet m_set;
   GpuSceneStats m_stats;
   bool m_hasMotion = false;

@@ -99,6 +99,7 @@ void storeReservoir(uint slice, ivec2 p, Reservoir r) {
 // ---- Shadow rays (ray-tracing stages only) ----------------------------------------------------
 
 #ifndef RESTIR_COMPUTE
+#include "glsl/ray_counter.glsl"
 layout(location = kPayloadShadow) rayPayloadEXT uint shadowVisible;
 
 // 1 if nothing blocks the segment from the surface at `position` to the light point
@@ -107,6 +108,7 @@ layout(location = kPayloadShadow) rayPayloadEXT uint shadowVisible;
 bool traceVisibility(vec3 position, vec3 geoNormal, vec3 wi, float dist) {
   ShadowRay ray = shadowRayTo(position, geoNormal, wi, dist);
   shadowVisible = 0u;
+  countRay();
   traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0, 0,
               ray.origin, 0.0, ray.direction, ray.tMax, kPayloadShadow);
   return shadowVisible != 0u;

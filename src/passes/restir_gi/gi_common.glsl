@@ -10,6 +10,7 @@
 #include "shared/shadow_ray.h"
 #include "shared/camera.h"
 #include "glsl/scene_access.glsl"
+#include "glsl/ray_counter.glsl"
 #include "passes/restir_gi/gi_bindings.glsl"
 
 layout(push_constant, scalar) uniform GiPushBlock { RestirGiConstants pc; };
@@ -77,6 +78,7 @@ bool giVisible(GiReceiver q, vec3 samplePosition) {
   if (!(dist > 0.0)) return false;
   ShadowRay ray = shadowRayTo(q.position, q.geoNormal, d / dist, dist);
   shadowVisible = 0u;
+  countRay();
   traceRayEXT(uTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0, 0, 0,
               ray.origin, 0.0, ray.direction, ray.tMax, kPayloadShadow);
   return shadowVisible != 0u;
