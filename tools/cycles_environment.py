@@ -15,6 +15,11 @@ of the image (for bench/cycles_environment.sh's "which side is lit" check), as o
 
   blender -b --factory-startup --python tools/cycles_environment.py -- --stats A.exr [B.exr ...]
 
+Averaging (no rendering): the pixel mean of same-sized EXRs, written as a float32 RGB EXR (two
+half-sample renders with different seeds make one image and a measure of its noise):
+
+  blender -b --factory-startup --python tools/cycles_environment.py -- --average OUT.exr A.exr B.exr ...
+
 The mapping.  restir: a map direction (u, v) -> d_map = (sin phi sin theta, cos theta,
 -cos phi sin theta) with phi = 2 pi (u - 1/2), theta = pi v (row 0 at the zenith), in glTF axes
 (+Y up), and the world direction is R_y(rotation) d_map.  Cycles' equirectangular lookup
@@ -56,7 +61,7 @@ def fail(message):
 def split_args():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     ours = {"reference_tool": None, "environment": None, "rotation": 0.0, "intensity": 1.0, "visible": True,
-            "stats": None}
+            "stats": None, "average": None}
     rest = []
     i = 0
     while i < len(argv):
@@ -68,6 +73,9 @@ def split_args():
             fail("%s needs a value" % a)
         if a == "--stats":
             ours["stats"] = argv[i + 1:]
+            break
+        if a == "--average":
+            ours["average"] = argv[i + 1:]
             break
         if a == "--reference-tool":
             ours["reference_tool"] = nxt; i += 1
@@ -121,6 +129,42 @@ def stats(paths):
             "finite": bool(np.isfinite(rgb).all()),
         }
     print("CYCLES_ENVIRONMENT_STATS " + json.dumps(out))
+
+
+def load_rgb(path):
+    import numpy as np
+    if not os.path.isfile(path):
+        fail("%s: file not found" % path)
+    image = bpy.data.images.load(os.path.abspath(path))
+    w, h = image.size
+    if w == 0 or h == 0:
+        fail("%s: cannot read the image" % path)
+    return np.array(image.pixels[:], dtype=np.float64).reshape(h, w, 4)
+
+
+def average(args):
+    if len(args) < 3:
+        fail("--average needs OUT.exr and at least two inputs")
+    out, inputs = args[0], args[1:]
+    pixels = [load_rgb(p) for p in inputs]
+    if any(p.shape != pixels[0].shape for p in pixels):
+        fail("--average: the images differ in size")
+    mean = sum(pixels) / len(pixels)
+    mean[:, :, 3] = 1.0
+    h, w = mean.shape[:2]
+    image = bpy.data.images.new("average", w, h, alpha=True, float_buffer=True)
+    image.colorspace_settings.name = "Linear"
+    image.pixels[:] = mean.astype("float32").ravel()
+    scene = bpy.context.scene
+    settings = scene.render.image_settings
+    settings.file_format = "OPEN_EXR"
+    settings.color_mode = "RGB"
+    settings.color_depth = "32"
+    settings.exr_codec = "ZIP"
+    image.filepath_raw = os.path.abspath(out)
+    image.file_format = "OPEN_EXR"
+    image.save_render(os.path.abspath(out), scene=scene)
+    print("CYCLES_ENVIRONMENT_AVERAGE " + json.dumps({"out": out, "inputs": inputs}))
 
 
 # ---- rendering ----------------------------------------------------------------------------------
@@ -246,6 +290,8 @@ def main():
     env, rest = split_args()
     if env["stats"] is not None:
         stats(env["stats"])
+    elif env["average"] is not None:
+        average(env["average"])
     else:
         render(env, rest)
 

@@ -16,7 +16,9 @@ namespace restir::app {
 inline constexpr settings::Choice<scene::EnvironmentSampling> kEnvironmentSamplingChoices[] = {
     {"importance", scene::EnvironmentSampling::Importance}, {"uniform", scene::EnvironmentSampling::Uniform}};
 
-// The scene and how it is seen: changing any of these loads the scene again.
+// The scene and how it is seen: changing any of these loads the scene again, except the
+// environment's rotation, intensity and visibility (Apply::Live: the viewer applies them with
+// applyEnvironmentLive and Renderer::updateEnvironment).
 struct SceneOptions {
   std::string scene = "builtin:default";
   uint32_t lights = 0;       // builtin:many-lights emissive triangle count (0 = the scene's default)
@@ -41,14 +43,14 @@ struct SceneOptions {
                     {}, Apply::Reload});
     v(environmentRotation, {"environment-rotation", "Turns the environment about +Y, right-handed (at 90 the map's "
                                                     "centre column looks along -X)",
-                            "degrees", Apply::Reload},
+                            "degrees", Apply::Live},
       settings::Range<float>{-360.0f, 360.0f});
     v(environmentIntensity, {"environment-intensity", "Multiplies the environment's radiance (its light and background)",
-                             {}, Apply::Reload},
+                             {}, Apply::Live},
       settings::Range<float>{0.0f, 1.0e6f});
     v(environmentVisible, {"environment-visible", "Show the environment where primary rays miss (off: black background; "
                                                   "it lights the scene either way)",
-                           {}, Apply::Reload});
+                           {}, Apply::Live});
     v(environmentSampling, {"environment-sampling", "Environment directions: importance (the map's texel table) or "
                                                     "uniform over the sphere (for comparisons)",
                             {}, Apply::Reload},
@@ -62,6 +64,10 @@ struct SceneOptions {
   }
   bool operator==(const SceneOptions&) const = default;
 };
+
+// Whether going from `before` to `after` needs the scene loaded again: a SceneOptions setting
+// other than the Apply::Live ones differs.
+bool sceneReloadNeeded(const SceneOptions& before, const SceneOptions& after);
 
 // How a frame is shown (PNG output, the viewer); the renderer does not depend on it.
 struct OutputOptions {

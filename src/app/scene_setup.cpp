@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -41,16 +42,56 @@ bool isEnvironmentMapPath(const std::string& text) {
   return ext == ".hdr" || ext == ".exr";
 }
 
+namespace {
+
+// Lists a settings struct's fields in declaration order: where each lives, when it applies, and
+// how to set it from the same field of another instance.
+struct FieldList {
+  struct Field {
+    settings::Apply apply;
+    const void* address;
+    std::function<void(const void*)> assignFrom;  // *this field = *(the same type at the pointer)
+  };
+  std::vector<Field> fields;
+  template <typename T, typename... Extra>
+  void operator()(T& field, const settings::Info& info, Extra&&...) {
+    fields.push_back({info.apply, &field, [&field](const void* other) { field = *static_cast<const T*>(other); }});
+  }
+};
+
+}  // namespace
+
+bool sceneReloadNeeded(const SceneOptions& before, const SceneOptions& after) {
+  // `before` with after's live settings: equal to `after` exactly when nothing else differs.
+  SceneOptions merged = before;
+  SceneOptions source = after;
+  FieldList to, from;
+  merged.visit(to);
+  source.visit(from);
+  for (size_t i = 0; i < to.fields.size(); ++i) {
+    if (to.fields[i].apply == settings::Apply::Live) to.fields[i].assignFrom(from.fields[i].address);
+  }
+  return !(merged == after);
+}
+
+void applyEnvironmentLive(const SceneOptions& options, scene::Scene& scene) {
+  if (scene.environmentMap) {
+    scene.environmentMap->setRotationDegrees(options.environmentRotation);
+    scene.environmentMap->setIntensity(options.environmentIntensity);
+  } else if (!options.environment.empty()) {
+    scene.environment = parseEnvironment(options.environment) * options.environmentIntensity;
+  }
+  scene.environmentVisible = options.environmentVisible;
+}
+
 Setup loadSetup(const SceneOptions& options) {
   Setup setup;
   // Bad values and unreadable maps fail before the scene loads.
   const bool mapFile = isEnvironmentMapPath(options.environment);
-  const glm::vec3 environment = mapFile ? glm::vec3(0.0f) : parseEnvironment(options.environment);
+  if (!mapFile) parseEnvironment(options.environment);  // its value is set by applyEnvironmentLive
   std::shared_ptr<scene::EnvironmentMap> map;
   if (mapFile) {
     map = std::make_shared<scene::EnvironmentMap>(scene::loadEnvironmentMap(options.environment));
-    map->setRotationDegrees(options.environmentRotation);
-    map->setIntensity(options.environmentIntensity);
   } else if (options.environmentRotation != 0.0f && !options.environment.empty()) {
     log::warn("--environment-rotation: a constant environment looks the same turned; ignored");
   }
@@ -63,9 +104,8 @@ Setup loadSetup(const SceneOptions& options) {
   }
   setup.scene = scene::loadScene(options.scene, loadOptions);
   for (const auto& w : setup.scene.warnings) log::warn("{}", w);
-  if (!options.environment.empty()) setup.scene.environment = environment * options.environmentIntensity;
   setup.scene.environmentMap = map;
-  setup.scene.environmentVisible = options.environmentVisible;
+  applyEnvironmentLive(options, setup.scene);
   setup.scene.environmentSampling = options.environmentSampling;
   const bool environmentLights = map ? !map->black() : setup.scene.environment != glm::vec3(0.0f);
   if (setup.scene.emissiveTriangles.empty() && setup.scene.punctualLights.empty() && !environmentLights) {

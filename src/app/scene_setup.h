@@ -24,6 +24,11 @@ struct Setup {
 // Throws restir::Error (exit code 2 for a bad --camera index or --environment value; 1 or 2 for an
 // environment map that cannot be read, scene::loadEnvironmentMap).
 Setup loadSetup(const SceneOptions& options);
+// Sets the environment settings a front end may change between frames (rotation, intensity,
+// visibility: SceneOptions' Apply::Live ones) on a scene loaded by loadSetup with the same
+// other options: the map's rotation and intensity, or the constant's radiance x intensity, and
+// Scene::environmentVisible. Renderer::updateEnvironment then brings the GPU copy up to date.
+void applyEnvironmentLive(const SceneOptions& options, scene::Scene& scene);
 vk::ContextOptions contextOptions(const RunOptions& options);
 // --environment: "" (none, black), "L" or "R,G,B" (finite, non-negative radiance). Throws
 // restir::Error (exit code 2) for anything else.

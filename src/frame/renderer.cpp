@@ -176,6 +176,15 @@ void Renderer::applySettings(const RendererSettings& settings) {
   m_composite.resetHistory();  // accumulated under the old settings
 }
 
+bool Renderer::updateEnvironment() {
+  if (!m_scene.updateEnvironment()) return false;
+  for (const std::vector<Pass*>* frame : {&m_realtimeFrame, &m_referenceFrame, &m_traceFrame}) {
+    for (Pass* pass : *frame) pass->resetHistory();
+  }
+  m_resetHistory = true;
+  return true;
+}
+
 shared::FrameConstants Renderer::frameConstants(const FrameInput& input, bool jitter) const {
   shared::FrameConstants frame{};
   frame.camera = toCameraData(input.camera, m_settings.width, m_settings.height);

@@ -58,6 +58,15 @@ class Renderer {
   // need a new Renderer); restarts accumulation.
   void applySettings(const RendererSettings& settings);
 
+  // The environment's rotation, intensity or visibility changed in the scene this Renderer was
+  // built from (it reads that Scene by reference; app::applyEnvironmentLive changes them):
+  // rewrites the GPU's environment description, its light record and the light power table
+  // (GpuScene::updateEnvironment), and drops every pass's history and accumulation, so the
+  // next frame is the one a new Renderer would render. The maps, tables, geometry and pipelines
+  // stay. Returns false, changing nothing, when the environment's light appears or vanishes
+  // (intensity to or from 0): make a new Renderer then.
+  bool updateEnvironment();
+
   // Records, submits and waits for one frame; timings are appended to timings().
   void render(const FrameInput& input);
   // Reference mode: adds `samples` paths per pixel to the running mean in the colour target (a

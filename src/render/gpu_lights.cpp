@@ -12,6 +12,43 @@
 #include "vk/check.h"
 
 namespace restir::render {
+namespace {
+
+// Copies `bytes` into the start of an existing device-local buffer (made by vk::uploadBuffer,
+// so it has TRANSFER_DST) through a staging buffer, and waits.
+void overwriteBuffer(const vk::Context& ctx, const vk::Buffer& buffer, const void* data, VkDeviceSize bytes) {
+  vk::Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload, "environment update");
+  std::memcpy(staging.mapped(), data, bytes);
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    VkBufferCopy region{0, 0, bytes};
+    vkCmdCopyBuffer(cmd, staging.handle(), buffer.handle(), 1, &region);
+  });
+}
+
+// Fills an RGBA32F image (in SHADER_READ_ONLY_OPTIMAL, left so) with the map's texels.
+void uploadTexels(const vk::Context& ctx, const vk::Image& image, const std::vector<glm::vec3>& texels,
+                  VkImageLayout from) {
+  const VkDeviceSize bytes = VkDeviceSize(texels.size()) * 4u * sizeof(float);
+  vk::Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload, "environment staging");
+  auto* rgba = static_cast<float*>(staging.mapped());
+  for (size_t i = 0; i < texels.size(); ++i) {
+    rgba[4 * i + 0] = texels[i].x;
+    rgba[4 * i + 1] = texels[i].y;
+    rgba[4 * i + 2] = texels[i].z;
+    rgba[4 * i + 3] = 1.0f;
+  }
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    vk::transitionImage(cmd, image.handle(), from, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {image.width(), image.height(), 1};
+    vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    vk::transitionImage(cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  });
+}
+
+}  // namespace
 
 std::vector<uint32_t> buildEmitterLookup(const scene::Scene& scene, const std::vector<uint32_t>& tlasInstances,
                                          const scene::LightList& lights) {
@@ -68,6 +105,7 @@ GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const st
   // density is exactly the uniform sphere's 1 / (4 pi).
   std::optional<scene::EnvironmentMap> constant;
   const scene::EnvironmentMap* map = scene.environmentMap.get();
+  m_map = scene.environmentMap;
   if (!map) map = &constant.emplace(1u, 1u, std::vector<glm::vec3>{scene.environment}, "constant environment");
   constexpr VkFormat kFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
   VkFormatProperties props{};
@@ -76,32 +114,9 @@ GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const st
     throw Error(fmt::format("{}: this device cannot filter RGBA32F textures (needed for environment maps)", map->name()));
   }
   const uint32_t width = map->width(), height = map->height();
-  const VkDeviceSize texelBytes = VkDeviceSize(width) * height * 4u * sizeof(float);
-  {
-    vk::Buffer staging(ctx, texelBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload,
-                       "environment staging");
-    auto* rgba = static_cast<float*>(staging.mapped());
-    const std::vector<glm::vec3>& texels = map->texels();
-    for (size_t i = 0; i < texels.size(); ++i) {
-      rgba[4 * i + 0] = texels[i].x;
-      rgba[4 * i + 1] = texels[i].y;
-      rgba[4 * i + 2] = texels[i].z;
-      rgba[4 * i + 3] = 1.0f;
-    }
-    m_environmentImage = vk::Image(ctx, width, height, kFormat,
-                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "environment map");
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-      vk::transitionImage(cmd, m_environmentImage.handle(), VK_IMAGE_LAYOUT_UNDEFINED,
-                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
-      VkBufferImageCopy region{};
-      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      region.imageExtent = {width, height, 1};
-      vkCmdCopyBufferToImage(cmd, staging.handle(), m_environmentImage.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                             1, &region);
-      vk::transitionImage(cmd, m_environmentImage.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    });
-  }
+  m_environmentImage = vk::Image(ctx, width, height, kFormat, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                 "environment map");
+  uploadTexels(ctx, m_environmentImage, map->texels(), VK_IMAGE_LAYOUT_UNDEFINED);
   // The lookup environmentBilinearTaps describes (shared/environment.h): texel centres at
   // (x + 1/2) / width, wrapping in u, clamped in v, no mipmaps.
   VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -129,6 +144,28 @@ GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const st
   const shared::EnvironmentMapInfo mapInfo = map->info();
   m_environmentInfo = vk::uploadBuffer(ctx, &mapInfo, sizeof(mapInfo), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                        "environment info");
+}
+
+bool GpuLights::updateEnvironment(const scene::Scene& scene) {
+  if (scene.environmentMap != m_map) return false;  // another map: new texels and tables
+  const std::optional<shared::LightRecord> record = scene::environmentLight(scene);
+  if (record.has_value() != (m_list.environmentIndex != shared::kInvalidLight)) return false;
+  if (record) {
+    const uint32_t index = m_list.environmentIndex;
+    m_list.lights[index] = *record;
+    m_list.power[index] = shared::lightPower(*record, scene::lightCrossSection(scene));
+    m_list.powerTable = scene::buildAliasTable(m_list.power);  // the same length: every light as before
+    overwriteBuffer(m_ctx, m_records, m_list.lights.data(), m_list.lights.size() * sizeof(m_list.lights[0]));
+    overwriteBuffer(m_ctx, m_alias, m_list.powerTable.data(), m_list.powerTable.size() * sizeof(m_list.powerTable[0]));
+  }
+  if (m_map) {
+    const shared::EnvironmentMapInfo info = m_map->info();
+    overwriteBuffer(m_ctx, m_environmentInfo, &info, sizeof(info));
+  } else {
+    // The constant form's radiance (already x intensity) is its one texel; its info holds no scale.
+    uploadTexels(m_ctx, m_environmentImage, {scene.environment}, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  }
+  return true;
 }
 
 GpuLights::~GpuLights() {

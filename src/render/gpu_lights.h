@@ -6,6 +6,7 @@
 // pass that samples or hits lights reads it there.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "scene/light_list.h"
@@ -26,6 +27,15 @@ class GpuLights {
   ~GpuLights();
   GpuLights(const GpuLights&) = delete;
   GpuLights& operator=(const GpuLights&) = delete;
+
+  // Rewrites what the environment's rotation and intensity (or its constant radiance) decide,
+  // after they changed in `scene`, the scene this was built from: EnvironmentMapInfo, the
+  // environment's light record, the power alias table and, for a constant environment, its 1x1
+  // map. The texels and the texel table depend on neither (docs/environment.md). Returns false,
+  // changing nothing, when the light list would change in length (the environment's light
+  // appears or vanishes: intensity to or from 0, or a map replaced): that needs a new GpuLights.
+  // Waits for its copies; call between frames.
+  bool updateEnvironment(const scene::Scene& scene);
 
   const scene::LightList& list() const { return m_list; }
   uint32_t count() const { return uint32_t(m_list.lights.size()); }
@@ -52,6 +62,9 @@ class GpuLights {
   vk::Buffer m_alias;
   vk::Buffer m_emitters;
   const vk::Context& m_ctx;
+  // The scene's map when built (held, so a replaced map is never mistaken for it); null: the
+  // constant form, a 1x1 map.
+  std::shared_ptr<const scene::EnvironmentMap> m_map;
   vk::Image m_environmentImage;
   VkSampler m_environmentSampler = VK_NULL_HANDLE;
   vk::Buffer m_environmentAlias;

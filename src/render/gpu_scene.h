@@ -42,6 +42,8 @@ class GpuScene {
   const std::vector<uint32_t>& tlasInstances() const { return m_tlasInstances; }
   const scene::Scene& scene() const { return m_scene; }
   const GpuLights& lights() const { return *m_lights; }
+  // The scene's environment rotation or intensity changed: GpuLights::updateEnvironment(scene()).
+  bool updateEnvironment() { return m_lights->updateEnvironment(m_scene); }
 
  private:
   const vk::Context& m_ctx;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace restir::scene {
 
@@ -49,6 +50,29 @@ std::vector<shared::AliasEntry> buildAliasTable(const std::vector<float>& weight
   return table;
 }
 
+std::optional<shared::LightRecord> environmentLight(const Scene& scene) {
+  // A map's power comes from its average radiance x intensity (a constant map's average is its
+  // value, so both forms get the same power); a black map is no light.
+  const EnvironmentMap* map = scene.environmentMap.get();
+  const glm::vec3 environment = map ? (map->black() ? glm::vec3(0.0f) : map->averageRadiance() * map->intensity())
+                                    : scene.environment;
+  if (!(environment.x > 0.0f || environment.y > 0.0f || environment.z > 0.0f)) return std::nullopt;
+  shared::LightRecord r{};
+  r.type = shared::kLightEnvironment;
+  r.emission = environment;
+  const shared::EnvironmentMapInfo info = map ? map->info() : shared::EnvironmentMapInfo{};
+  r.p2 = map ? glm::vec3(info.rotationCos, 0.0f, info.rotationSin) : glm::vec3(1.0f, 0.0f, 0.0f);
+  r.emissiveTexture = shared::kNoTexture;
+  return r;
+}
+
+float lightCrossSection(const Scene& scene) {
+  // A directional light's "power": its illuminance over the scene's cross-section.
+  const Bounds b = scene.bounds();
+  const glm::vec3 e = b.valid() ? b.extent() : glm::vec3(1.0f);
+  return std::max(1e-6f, std::max({e.x * e.y, e.y * e.z, e.x * e.z}));
+}
+
 LightList buildLightList(const Scene& scene) {
   LightList list;
   list.lights.reserve(scene.emissiveTriangles.size() + scene.punctualLights.size());
@@ -93,25 +117,11 @@ LightList buildLightList(const Scene& scene) {
     }
     list.lights.push_back(r);
   }
-  // The environment: a map's power comes from its average radiance x intensity (a constant map's
-  // average is its value, so both forms get the same power); a black map is no light.
-  const EnvironmentMap* map = scene.environmentMap.get();
-  const glm::vec3 environment = map ? (map->black() ? glm::vec3(0.0f) : map->averageRadiance() * map->intensity())
-                                    : scene.environment;
-  if (environment.x > 0.0f || environment.y > 0.0f || environment.z > 0.0f) {
-    shared::LightRecord r{};
-    r.type = shared::kLightEnvironment;
-    r.emission = environment;
-    const shared::EnvironmentMapInfo info = map ? map->info() : shared::EnvironmentMapInfo{};
-    r.p2 = map ? glm::vec3(info.rotationCos, 0.0f, info.rotationSin) : glm::vec3(1.0f, 0.0f, 0.0f);
-    r.emissiveTexture = shared::kNoTexture;
+  if (const std::optional<shared::LightRecord> environment = environmentLight(scene)) {
     list.environmentIndex = uint32_t(list.lights.size());
-    list.lights.push_back(r);
+    list.lights.push_back(*environment);
   }
-  // A directional light's "power": its illuminance over the scene's cross-section.
-  const Bounds b = scene.bounds();
-  const glm::vec3 e = b.valid() ? b.extent() : glm::vec3(1.0f);
-  const float crossSection = std::max(1e-6f, std::max({e.x * e.y, e.y * e.z, e.x * e.z}));
+  const float crossSection = lightCrossSection(scene);
   list.power.reserve(list.lights.size());
   for (const auto& l : list.lights) list.power.push_back(shared::lightPower(l, crossSection));
   list.powerTable = buildAliasTable(list.power);

@@ -3,6 +3,7 @@
 // alias table for power-proportional selection.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "scene/scene.h"
@@ -20,6 +21,14 @@ struct LightList {
 };
 
 LightList buildLightList(const Scene& scene);
+
+// The environment's record as buildLightList makes it (emission = intensity x average radiance,
+// p2 = (cos, 0, sin) of the rotation), or none when it is black (no environment, a black map or
+// intensity 0). GpuLights::updateEnvironment rewrites it when rotation or intensity change.
+std::optional<shared::LightRecord> environmentLight(const Scene& scene);
+// The area (scene units^2) that turns a directional light's illuminance, or the environment's
+// radiance, into a power: the largest face of the scene's bounding box (shared::lightPower).
+float lightCrossSection(const Scene& scene);
 
 // Vose's alias method: entry i keeps item i with probability threshold_i, else gives alias_i;
 // pdf_i = w_i / sum(w). Zero or negative weights are never chosen. All-zero weights give an

@@ -17,6 +17,8 @@
 
 #include <fmt/format.h>
 
+#include "app/options.h"
+#include "app/scene_setup.h"
 #include "common/environment_test_maps.h"
 #include "common/run_command.h"
 #include "core/metrics.h"
@@ -327,6 +329,216 @@ TEST_F(EnvironmentGpu, HiddenBackgroundIsBlackAndLightsTheSame) {
     EXPECT_GT(sky, 0u);
     EXPECT_GT(plane, 0u);
   }
+}
+
+// ---- Live rotation and intensity (Renderer::updateEnvironment) ---------------------------------
+
+// A Lambert plane facing -X under the rotation test's horizon sun (over a sky and ground of
+// different colours), and a point light in front of it: two lights, so the intensity also moves
+// the power table's choice between them. `rotationDegrees` and `intensity` are the map's.
+scene::Scene liveScene(float rotationDegrees, float intensity) {
+  SkyWithSun f;
+  f.sunDirection = glm::vec3(0.0f, 0.0f, -1.0f);
+  f.sunAngularRadius = 0.15f;
+  f.sunRadiance = glm::vec3(20.0f, 16.0f, 12.0f);
+  scene::Scene s = planeFacing({-1, 0, 0});
+  s.environmentMap = makeMap(128, 64, rasterizeMap(128, 64, f), rotationDegrees);
+  s.environmentMap->setIntensity(intensity);
+  scene::PunctualLight light;
+  light.position = {-2.0f, 0.0f, 0.0f};
+  light.intensity = 4.0f;  // cd: 1 W/m^2 on the plane straight below it
+  s.punctualLights.push_back(light);
+  return s;
+}
+
+// `frames` frames from frame index 0 (reference mode: batches of 2 spp), the last one's colour.
+ImageF renderFrames(render::Renderer& r, const scene::Camera& cam, uint32_t frames, bool reference) {
+  render::FrameInput in;
+  in.camera = in.prevCamera = cam;
+  for (uint32_t f = 0; f < frames; ++f) {
+    in.frameIndex = f;
+    if (reference) {
+      r.renderReference(in, 2);
+    } else {
+      r.render(in);
+    }
+  }
+  return r.readback(Aov::Color);
+}
+
+// Turning and scaling the map of a running renderer, which has temporal history (ReSTIR's
+// spatiotemporal reuse, indirect paths, accumulation; or a reference's running sum), gives
+// exactly the frames a new renderer built with the new values renders: the environment's GPU
+// description, its light record and the power table are rewritten, and every pass's history is
+// dropped. The change itself is large (the sun turns onto the plane, 2.5 times as bright).
+TEST_F(EnvironmentGpu, LiveRotationAndIntensityRenderWhatANewRendererRenders) {
+  const scene::Camera cam = cameraFor({-1, 0, 0});
+  for (bool reference : {false, true}) {
+    render::RendererSettings rs = restirSettings();
+    rs.direct.reuse = passes::ReuseMode::Spatiotemporal;
+    rs.accumulate = true;
+    if (reference) rs.mode = render::RenderMode::Reference;
+    scene::Scene live = liveScene(0.0f, 1.0f);
+    render::Renderer r(gpuContext(), live, rs);
+    const ImageF before = renderFrames(r, cam, 3, reference);
+    live.environmentMap->setRotationDegrees(90.0f);
+    live.environmentMap->setIntensity(2.5f);
+    ASSERT_TRUE(r.updateEnvironment());
+    const ImageF after = renderFrames(r, cam, 3, reference);
+
+    const scene::Scene freshScene = liveScene(90.0f, 2.5f);
+    render::Renderer fresh(gpuContext(), freshScene, rs);
+    const ImageF expected = renderFrames(fresh, cam, 3, reference);
+    const char* mode = reference ? "reference" : "restir";
+    EXPECT_TRUE(allFinite(after)) << mode;
+    EXPECT_EQ(after.rgba, expected.rgba) << mode << ": the live change differs from a new renderer";
+    std::cout << fmt::format("{}: mean {:.4f} before, {:.4f} after the live change, {:.4f} new renderer\n", mode,
+                             imageMean(before), imageMean(after), imageMean(expected));
+    EXPECT_GT(imageMean(after), 2.0 * imageMean(before)) << mode;
+  }
+}
+
+// The constant form (--environment L times --environment-intensity, a 1x1 map on the GPU) changes
+// live too: its one texel is uploaded again.
+TEST_F(EnvironmentGpu, LiveIntensityOfAConstantEnvironment) {
+  const scene::Camera cam = cameraFor({-1, 0, 0});
+  render::RendererSettings rs = baseSettings();
+  rs.mode = render::RenderMode::Reference;
+  scene::Scene live = liveScene(0.0f, 1.0f);
+  live.environmentMap.reset();
+  live.environment = glm::vec3(0.5f, 0.6f, 0.7f);
+  render::Renderer r(gpuContext(), live, rs);
+  const ImageF before = renderFrames(r, cam, 2, true);
+  live.environment = glm::vec3(0.5f, 0.6f, 0.7f) * 3.0f;
+  ASSERT_TRUE(r.updateEnvironment());
+  const ImageF after = renderFrames(r, cam, 2, true);
+  const scene::Scene freshScene = live;
+  render::Renderer fresh(gpuContext(), freshScene, rs);
+  EXPECT_EQ(after.rgba, renderFrames(fresh, cam, 2, true).rgba);
+  EXPECT_GT(imageMean(after), 1.5 * imageMean(before));
+}
+
+// An intensity to or from 0 adds or removes the environment's light (the light list changes
+// length), and another map brings other tables: updateEnvironment refuses, and the renderer
+// keeps rendering what it had.
+TEST_F(EnvironmentGpu, LiveUpdateRefusesWhatNeedsANewRenderer) {
+  const scene::Camera cam = cameraFor({-1, 0, 0});
+  render::RendererSettings rs = baseSettings();
+  rs.mode = render::RenderMode::Reference;
+  {
+    scene::Scene live = liveScene(90.0f, 1.0f);
+    render::Renderer r(gpuContext(), live, rs);
+    const ImageF before = renderFrames(r, cam, 1, true);
+    live.environmentMap->setIntensity(0.0f);
+    EXPECT_FALSE(r.updateEnvironment());
+    live.environmentMap->setIntensity(1.0f);
+    live.environmentMap = liveScene(0.0f, 1.0f).environmentMap;  // an equal map, but another one
+    EXPECT_FALSE(r.updateEnvironment());
+    // Nothing changed: one more batch continues the old running sum (the reference restarts
+    // only for a new camera), as a second batch of a renderer of the old scene does.
+    const ImageF continued = renderFrames(r, cam, 1, true);
+    const scene::Scene oldScene = liveScene(90.0f, 1.0f);
+    render::Renderer old(gpuContext(), oldScene, rs);
+    EXPECT_EQ(continued.rgba, renderFrames(old, cam, 2, true).rgba);
+    EXPECT_NE(continued.rgba, before.rgba);
+  }
+  {
+    scene::Scene dark = liveScene(90.0f, 0.0f);
+    render::Renderer r(gpuContext(), dark, rs);
+    dark.environmentMap->setIntensity(1.0f);
+    EXPECT_FALSE(r.updateEnvironment());
+  }
+}
+
+// ---- Which scene settings the viewer applies without loading the scene again -------------
+
+// Changes the `target`-th field a settings struct's visit() lists to another valid value, and
+// notes its name and Apply.
+struct ChangeOneField {
+  size_t target = 0;
+  size_t index = 0;
+  std::string name;
+  settings::Apply apply = settings::Apply::Launch;
+
+  template <typename T, typename... Extra>
+  void operator()(T& field, const settings::Info& info, Extra&&... extra) {
+    if (index++ != target) return;
+    name = std::string(info.name);
+    apply = info.apply;
+    change(field, extra...);
+  }
+  static void change(std::string& field) { field += "x"; }
+  static void change(bool& field) { field = !field; }
+  template <typename T>
+  static void change(T& field, settings::Range<T> range) {
+    field = field < range.hi ? T(field + T(1)) : T(field - T(1));
+  }
+  template <typename E>
+  static void change(E& field, settings::Choices<E> choices) {
+    for (const auto& c : choices) {
+      if (c.value != field) {
+        field = c.value;
+        return;
+      }
+    }
+  }
+};
+
+// Each SceneOptions field changed alone needs a reload exactly when it is not Apply::Live, and
+// the live ones are the environment's rotation, intensity and visibility.
+TEST(EnvironmentLive, OnlyTheLiveSceneSettingsSkipTheReload) {
+  app::SceneOptions base;
+  base.environment = "sky.hdr";
+  std::vector<std::string> live;
+  for (size_t i = 0;; ++i) {
+    app::SceneOptions changed = base;
+    ChangeOneField v;
+    v.target = i;
+    changed.visit(v);
+    if (v.name.empty()) break;  // past the last field
+    ASSERT_FALSE(changed == base) << v.name << " did not change";
+    EXPECT_EQ(app::sceneReloadNeeded(base, changed), v.apply != settings::Apply::Live) << v.name;
+    if (v.apply == settings::Apply::Live) live.push_back(v.name);
+  }
+  EXPECT_EQ(live, (std::vector<std::string>{"environment-rotation", "environment-intensity", "environment-visible"}));
+  app::SceneOptions all = base;
+  all.environmentRotation = 45.0f;
+  all.environmentIntensity = 3.0f;
+  all.environmentVisible = false;
+  EXPECT_FALSE(app::sceneReloadNeeded(base, all));
+  all.scene = "builtin:plane";
+  EXPECT_TRUE(app::sceneReloadNeeded(base, all));
+  EXPECT_FALSE(app::sceneReloadNeeded(base, base));
+}
+
+// What the viewer does on a live change: app::applyEnvironmentLive on the loaded scene, then
+// Renderer::updateEnvironment, gives the image a setup loaded with the new options renders
+// (a map file; real time with default ReSTIR settings and temporal history).
+TEST_F(EnvironmentGpu, ApplyEnvironmentLiveMatchesALoadedSetup) {
+  SkyWithSun f;
+  f.sunDirection = glm::normalize(glm::vec3(0.0f, 1.0f, -1.0f));
+  f.sunAngularRadius = 0.1f;
+  f.sunRadiance = glm::vec3(30.0f);
+  const std::string file = (tempDir() / "live_sky.hdr").string();
+  writeHdrFile(file, 64, 32, rasterizeMap(64, 32, f));
+  app::SceneOptions options;
+  options.scene = "builtin:plane";
+  options.environment = file;
+  render::RendererSettings rs;
+  rs.width = rs.height = kSize;
+  app::Setup setup = app::loadSetup(options);
+  render::Renderer r(gpuContext(), setup.scene, rs);
+  const ImageF before = renderFrames(r, setup.base, 2, false);
+  options.environmentRotation = 120.0f;
+  options.environmentIntensity = 0.5f;
+  options.environmentVisible = false;
+  app::applyEnvironmentLive(options, setup.scene);
+  ASSERT_TRUE(r.updateEnvironment());
+  const ImageF after = renderFrames(r, setup.base, 2, false);
+  const app::Setup loaded = app::loadSetup(options);
+  render::Renderer fresh(gpuContext(), loaded.scene, rs);
+  EXPECT_EQ(after.rgba, renderFrames(fresh, loaded.base, 2, false).rgba);
+  EXPECT_LT(imageMean(after), 0.8 * imageMean(before));
 }
 
 // ---- Importance against uniform sampling at equal time (docs/quality.md) ----------------------

@@ -21,6 +21,7 @@
 #include <stb_image.h>
 
 #include "app/viewer/panel_layout.h"
+#include "common/environment_test_maps.h"
 #include "common/run_command.h"
 #include "core/image.h"
 #include "shared/tonemap.h"
@@ -344,6 +345,34 @@ TEST_F(XvfbTest, ScriptSetReloadsTheSceneAndAppliesLiveSettings) {
                                    (dir / "render.exr").string());
   ASSERT_EQ(ref.exitCode, 0) << ref.output;
   EXPECT_EQ(readExr((dir / "plane.exr").string()).rgba, readExr((dir / "render.exr").string()).rgba);
+}
+
+// The environment's rotation, intensity and visibility change live from the script (the viewer
+// says so; the scene is not loaded again), and the frames after the change are the ones `restir
+// render` renders with the new settings from the start.
+TEST_F(XvfbTest, ScriptedEnvironmentChangesApplyLive) {
+  const fs::path dir = tempDir();
+  SkyWithSun sky;
+  sky.sunDirection = glm::normalize(glm::vec3(0.0f, 1.0f, 1.0f));
+  sky.sunAngularRadius = 0.1f;
+  sky.sunRadiance = glm::vec3(30.0f);
+  const std::string map = (dir / "sky.hdr").string();
+  writeHdrFile(map, 64, 32, rasterizeMap(64, 32, sky));
+  const fs::path script = dir / "environment.txt";
+  std::ofstream(script) << "frame 2\nset environment-rotation 120\nset environment-intensity 0.5\n"
+                           "set environment-visible off\nframe 2\nscreenshot " << (dir / "live.png").string() << "\n";
+  const std::string scene = " --scene builtin:plane --environment " + map;
+  // Not --quiet: the log line tells a live change from a reload.
+  const RunResult r = runCommand("DISPLAY=" + m_display + " " + RESTIR_BINARY + " view" + scene + size() +
+                                 " --no-panel --script " + script.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("rotation 120 degrees, intensity 0.5, background hidden (applied live)"), std::string::npos)
+      << r.output;
+  const RunResult ref = runCommand(std::string(RESTIR_BINARY) + " render --quiet --frames 2" + size() + scene +
+                                   " --environment-rotation 120 --environment-intensity 0.5 --environment-visible off"
+                                   " --out " + (dir / "render.exr").string());
+  ASSERT_EQ(ref.exitCode, 0) << ref.output;
+  EXPECT_EQ(readExr((dir / "live.exr").string()).rgba, readExr((dir / "render.exr").string()).rgba);
 }
 
 }  // namespace

@@ -102,7 +102,8 @@ class Viewer {
   bool present(const std::string& capture);
   void writeCapture(const std::string& path, const vk::Buffer& pixels, VkExtent2D extent, bool bgra);
   // Applies what differs between `before` and m_settings: a new scene (reload), a new size (the
-  // window is resized), vsync (the swapchain), the camera speed, the rest live.
+  // window is resized), vsync (the swapchain), the camera speed, the environment's live
+  // settings (Renderer::updateEnvironment), the rest live.
   void applySettings(const ViewerSettings& before);
   void applyActions(const PanelActions& actions);
   void reload();
@@ -386,7 +387,24 @@ void Viewer::reload() {
 void Viewer::applySettings(const ViewerSettings& before) {
   const render::RendererSettings& now = m_settings.frame.renderer;
   if (m_settings.controls.cameraSpeed != before.controls.cameraSpeed) m_fly.setSpeed(m_settings.controls.cameraSpeed);
-  const bool newScene = !(m_settings.frame.scene == before.frame.scene);
+  const bool newScene = sceneReloadNeeded(before.frame.scene, m_settings.frame.scene);
+  // Only the environment's rotation, intensity or visibility changed: the scene stays, the
+  // renderer rewrites its environment and restarts its history; a new Renderer only when the
+  // environment's light appears or vanishes (intensity to or from 0).
+  bool newRenderer = false;
+  if (!newScene && !(m_settings.frame.scene == before.frame.scene)) {
+    applyEnvironmentLive(m_settings.frame.scene, m_setup.scene);
+    newRenderer = !m_renderer || !m_renderer->updateEnvironment();
+    const SceneOptions& o = m_settings.frame.scene;
+    log::info("environment: rotation {} degrees, intensity {}, background {} ({})", o.environmentRotation,
+              o.environmentIntensity, o.environmentVisible ? "shown" : "hidden",
+              newRenderer ? "its light appears or vanishes: new renderer" : "applied live");
+    // As after rebuild(): the frame sequence restarts, so the next frames are those a new
+    // Renderer with these settings renders (the same images as `restir render`).
+    m_haveFrame = false;
+    m_frameIndex = 0;
+    m_stagedFrame = ~0u;
+  }
   if (newScene) reload();
   if (now.width != before.frame.renderer.width || now.height != before.frame.renderer.height) {
     const uint32_t width = now.width, height = now.height;
@@ -396,7 +414,7 @@ void Viewer::applySettings(const ViewerSettings& before) {
   }
   const bool vsync = m_settings.controls.vsync != before.controls.vsync;
   if (vsync) log::info("vsync {}", m_settings.controls.vsync ? "on (FIFO)" : "off");
-  if (newScene || vsync) {
+  if (newScene || vsync || newRenderer) {
     rebuild(vsync);
   } else if (!(now == before.frame.renderer) && m_renderer) {
     m_renderer->applySettings(now);
