@@ -2,7 +2,8 @@
 # restir's reference mode against Blender Cycles under the same equirectangular environment map
 # (issue 15: "agrees with Cycles-Lambert within 2 % (mean)"). Each case renders one scene with
 # `restir render --mode reference --lambert` and with tools/cycles_environment.py (Cycles,
-# --material-model lambert, through ../shared/tools/cycles_reference.py), same camera, map,
+# --material-model lambert, through ../shared/tools/cycles_reference.py; --float-textures, so
+# Cycles filters decoded sRGB texels as Vulkan does, see that tool), same camera, map,
 # rotation and path length, then compares them with `restir compare --json` (image mean ratio,
 # relMSE) and per channel. Each renderer renders two halves of the samples with seeds 0 and 1,
 # averaged into the compared image, so its own noise is known: relMSE(half 1, half 0) is about
@@ -66,8 +67,20 @@ HERE=$(cd "$(dirname "$0")/.." && pwd)
 STUDIO=$(ls /usr/share/blender/*/datafiles/studiolights/world/sunrise.exr /usr/share/blender/datafiles/studiolights/world/sunrise.exr 2> /dev/null | head -n 1 || true)
 mkdir -p "$OUT"
 
-SUN=$OUT/sky_sun.hdr
-[ -f "$SUN" ] || python3 "$HERE/tools/make_environment_map.py" "$SUN" > /dev/null
+# The generated sky as .hdr, then as a float32 EXR of the same values for both renderers: Cycles
+# reads .hdr through OpenImageIO, which decodes RGBE as m 2^(e - 136), half a quantisation step
+# below restir's and Blender's own (m + 1/2) 2^(e - 136) (0.2 to 0.8 % here: docs/quality.md).
+[ -f "$OUT/sky_sun.hdr" ] || python3 "$HERE/tools/make_environment_map.py" "$OUT/sky_sun.hdr" > /dev/null
+SUN=$OUT/sky_sun.exr
+[ -f "$SUN" ] || "$BLENDER" -b --factory-startup --python "$HERE/tools/cycles_environment.py" -- \
+  --average "$SUN" "$OUT/sky_sun.hdr" > "$OUT/sky_sun_convert.log" 2>&1 || die "converting the generated map failed"
+# Blender's studio lights are compressed in a way restir's EXR reader (tinyexr) does not decode:
+# the same texels as a float32 ZIP EXR, for both renderers.
+if [ -n "$STUDIO" ]; then
+  [ -f "$OUT/sunrise.exr" ] || "$BLENDER" -b --factory-startup --python "$HERE/tools/cycles_environment.py" -- \
+    --average "$OUT/sunrise.exr" "$STUDIO" > "$OUT/sunrise_convert.log" 2>&1 || die "converting $STUDIO failed"
+  STUDIO=$OUT/sunrise.exr
+fi
 
 # case -> scene, map, rotation, visible, camera position, camera target, yfov (degrees)
 BOX=$SHARED/scenes/Box/glTF-Binary/Box.glb
@@ -110,7 +123,7 @@ for c in "${LIST[@]}"; do
     fi
     if [ ! -f "$D/cycles_seed$seed.exr" ]; then
       nice "$BLENDER" -b --factory-startup --python "$HERE/tools/cycles_environment.py" -- \
-        --reference-tool "$TOOL" --environment "$MAP" --environment-rotation "$ROT" --environment-visible "$VIS" \
+        --reference-tool "$TOOL" --float-textures --environment "$MAP" --environment-rotation "$ROT" --environment-visible "$VIS" \
         "$SCENE" --out "$D/cycles_seed$seed.exr" --res "${SIZE}x${SIZE}" --spp $((CYCLES_SPP / 2)) --seed "$seed" \
         --material-model lambert --max-bounces "$BOUNCES" --camera-pos "$POS" --camera-target "$TARGET" \
         --yfov "$YFOV" > "$D/cycles_seed$seed.log" 2>&1 || die "$c: Cycles failed (see $D/cycles_seed$seed.log)"

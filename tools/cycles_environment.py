@@ -8,15 +8,17 @@ scaled as restir's --environment, --environment-rotation, --environment-intensit
   blender -b --factory-startup --python tools/cycles_environment.py -- \\
       --reference-tool ../shared/tools/cycles_reference.py --environment MAP.hdr|MAP.exr \\
       [--environment-rotation DEG] [--environment-intensity X] [--environment-visible on|off] \\
-      SCENE.gltf|SCENE.glb --out OUT.exr [any other option of cycles_reference.py]
+      [--float-textures] SCENE.gltf|SCENE.glb --out OUT.exr [any other option of cycles_reference.py]
 
 Statistics (no rendering): per-channel image means, and the means of the left and right thirds
 of the image (for bench/cycles_environment.sh's "which side is lit" check), as one JSON line:
 
   blender -b --factory-startup --python tools/cycles_environment.py -- --stats A.exr [B.exr ...]
 
-Averaging (no rendering): the pixel mean of same-sized EXRs, written as a float32 RGB EXR (two
-half-sample renders with different seeds make one image and a measure of its noise):
+Averaging (no rendering): the pixel mean of same-sized images, written as a float32 RGB EXR with
+ZIP compression (two half-sample renders with different seeds make one image and a measure of its
+noise; with one input it converts a map that restir's EXR reader cannot decompress, such as
+Blender's studio lights, to one it can):
 
   blender -b --factory-startup --python tools/cycles_environment.py -- --average OUT.exr A.exr B.exr ...
 
@@ -61,7 +63,7 @@ def fail(message):
 def split_args():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     ours = {"reference_tool": None, "environment": None, "rotation": 0.0, "intensity": 1.0, "visible": True,
-            "stats": None, "average": None}
+            "stats": None, "average": None, "float_textures": False}
     rest = []
     i = 0
     while i < len(argv):
@@ -77,7 +79,9 @@ def split_args():
         if a == "--average":
             ours["average"] = argv[i + 1:]
             break
-        if a == "--reference-tool":
+        if a == "--float-textures":
+            ours["float_textures"] = True
+        elif a == "--reference-tool":
             ours["reference_tool"] = nxt; i += 1
         elif a == "--environment":
             ours["environment"] = nxt; i += 1
@@ -143,8 +147,8 @@ def load_rgb(path):
 
 
 def average(args):
-    if len(args) < 3:
-        fail("--average needs OUT.exr and at least two inputs")
+    if len(args) < 2:
+        fail("--average needs OUT.exr and at least one input")
     out, inputs = args[0], args[1:]
     pixels = [load_rgb(p) for p in inputs]
     if any(p.shape != pixels[0].shape for p in pixels):
@@ -252,6 +256,37 @@ def diffuse_times_one_minus_metallic():
     return changed
 
 
+def decode_srgb_textures_to_float():
+    """Replaces each 8-bit sRGB image of the materials by a float copy holding the decoded linear
+    values. Cycles keeps 8-bit sRGB textures as bytes and decodes after its bilinear filter
+    (svm_image_texture: color_srgb_to_linear after the lookup); Vulkan's sRGB formats decode each
+    texel before filtering. sRGB's curve is convex, so Cycles' order makes thin bright lines on a
+    dark texture (DamagedHelmet's emission) darker, by 7 % of that emission's image mean at
+    128 x 128. With float texels both filter linear values."""
+    import numpy as np
+    replaced = {}
+    for mat in bpy.data.materials:
+        if not mat.use_nodes:
+            continue
+        for node in mat.node_tree.nodes:
+            image = getattr(node, "image", None) if node.type == "TEX_IMAGE" else None
+            if image is None or image.is_float or image.colorspace_settings.name != "sRGB":
+                continue
+            if image.name not in replaced:
+                w, h = image.size
+                px = np.array(image.pixels[:], dtype=np.float32).reshape(h, w, 4)  # sRGB-encoded, 0..1
+                rgb = px[:, :, :3]
+                px[:, :, :3] = np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+                copy = bpy.data.images.new(image.name + " (linear float)", w, h, alpha=True, float_buffer=True)
+                copy.colorspace_settings.name = "Linear"
+                copy.alpha_mode = image.alpha_mode
+                copy.pixels[:] = px.ravel()
+                copy.pack()
+                replaced[image.name] = copy
+            node.image = replaced[image.name]
+    return sorted(replaced)
+
+
 def render(env, rest):
     tool = load_reference_tool(env["reference_tool"])
     if not env["environment"]:
@@ -270,6 +305,8 @@ def render(env, rest):
         done = override(opts)
         if opts["material_model"] in ("lambert", "lambert_ggx"):
             record["diffuse_times_one_minus_metallic"] = diffuse_times_one_minus_metallic()
+        if env["float_textures"]:
+            record["srgb_textures_decoded_to_float"] = decode_srgb_textures_to_float()
         return done
 
     tool.setup_world = setup_world
