@@ -45,6 +45,8 @@ class GpuScene {
   // kRayCounterSlots uints (shared/ray_counters.h), bound at kSceneBindingRayCounters, zero at
   // creation; the Renderer counts rays into them on request and reads them back.
   const vk::Buffer& rayCounters() const { return m_rayCounters; }
+  // The scene's environment rotation or intensity changed: GpuLights::updateEnvironment(scene()).
+  bool updateEnvironment() { return m_lights->updateEnvironment(m_scene); }
 
  private:
   const vk::Context& m_ctx;
