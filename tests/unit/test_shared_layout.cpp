@@ -144,17 +144,18 @@ TEST(SharedLayout, CameraDataIs64Bytes) {
   RESTIR_EXPECT_OFFSET(CameraData, orthoHalfHeight, 60);
 }
 
-TEST(SharedLayout, FrameConstantsIs160Bytes) {
+TEST(SharedLayout, FrameConstantsIs164Bytes) {
   // By hand: 2 x CameraData (64) = 128; vec2 resolution 8 -> 136; vec2 jitter 8 -> 144;
   // frameIndex 4 -> 148; vec3 environmentBackground 12 -> 160 (scalar layout: the uniform block is
-  // declared scalar, so the vec3 need not start at a multiple of 16).
-  RESTIR_EXPECT_SIZE(FrameConstants, 160);
+  // declared scalar, so the vec3 need not start at a multiple of 16); countRays 4 -> 164.
+  RESTIR_EXPECT_SIZE(FrameConstants, 164);
   RESTIR_EXPECT_OFFSET(FrameConstants, camera, 0);
   RESTIR_EXPECT_OFFSET(FrameConstants, prevCamera, 64);
   RESTIR_EXPECT_OFFSET(FrameConstants, resolution, 128);
   RESTIR_EXPECT_OFFSET(FrameConstants, jitter, 136);
   RESTIR_EXPECT_OFFSET(FrameConstants, frameIndex, 144);
   RESTIR_EXPECT_OFFSET(FrameConstants, environmentBackground, 148);
+  RESTIR_EXPECT_OFFSET(FrameConstants, countRays, 160);
 }
 
 TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
