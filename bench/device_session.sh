@@ -40,6 +40,9 @@ p = j["passes"]
 parts = " ".join(f"{k} {v['median_ms']:.3f}" for k, v in p.items() if v.get("median_ms") is not None)
 lim = j["meta"].get("trace_limits")
 extra = "" if not lim else " | " + " ".join(f"{k} {v['grays_per_s']:.2f} Grays/s ({v['median_ms']:.3f} ms)" for k, v in lim.items())
+thr = j["meta"].get("ray_throughput")
+if thr:
+    extra += " | " + " ".join(f"{k} {v['grays_per_s']:.2f} Grays/s = {100 * v.get('fraction_of_bare', 0):.0f}% of {v['bare']}" for k, v in thr.items())
 mem = j["meta"].get("memory", {}).get("frame_resources_bytes")
 mem = f" | frame resources {mem / 2**20:.0f} MiB" if mem else ""
 print(f"{name}: total {j['total_median_ms']:.3f} ms | {parts}{extra}{mem}")
