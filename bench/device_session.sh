@@ -13,6 +13,8 @@
 #                   with and without SVGF, and many-lights 1M with restir-gi
 #     quality:LIST  bench/quality_bench.sh --scenes LIST at 1920x1080 (--pack)
 #     gi            bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests
+#     env           DI passes (--indirect off) without an environment, with a constant one and
+#                   with .gpu/env/sky_sun.hdr (tools/make_environment_map.py --size 1024x512)
 #   env: SHARED (default .gpu/shared): the folder holding scenes/ (CornellBox, ManyLightsRoom).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -97,6 +99,18 @@ for stage in "$@"; do
         > "$OUT/gi.log" 2>&1
       mv "$OUT/gi.log" "$OUT/gi/" 2>/dev/null
       tail -n 20 "$OUT/gi/gi.log" >> "$SUMMARY" ;;
+    env)
+      # The environment light's cost in the DI passes (#15): the same frame without an
+      # environment, with a constant one and with a high-contrast map (tools/make_environment_map.py).
+      mkdir -p "$OUT/env"
+      for c in "none|" "constant|--environment 0.5" "map|--environment .gpu/env/sky_sun.hdr" \
+               "ml1m_none|--scene builtin:many-lights --lights 1000000" \
+               "ml1m_map|--scene builtin:many-lights --lights 1000000 --environment .gpu/env/sky_sun.hdr"; do
+        n=${c%%|*}; args=${c#*|}
+        timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet --indirect off \
+          --json "$OUT/env/$n.json" $args > "$OUT/env/$n.log" 2>&1
+        bench_line "env $n" "$OUT/env/$n.json"
+      done ;;
     *) echo "unknown stage $stage" >> "$SUMMARY" ;;
   esac
   pack  # after every stage: a call killed at its time limit still returns the finished stages
