@@ -117,13 +117,8 @@ def stats(paths):
         fail("--stats needs at least one .exr")
     out = {}
     for path in paths:
-        if not os.path.isfile(path):
-            fail("%s: file not found" % path)
-        image = bpy.data.images.load(os.path.abspath(path))
-        w, h = image.size
-        if w == 0 or h == 0:
-            fail("%s: cannot read the image" % path)
-        rgb = np.array(image.pixels[:], dtype=np.float64).reshape(h, w, 4)[:, :, :3]
+        rgb = load_rgb(path)[:, :, :3]
+        h, w = rgb.shape[:2]
         third = max(w // 3, 1)
         out[path] = {
             "width": w, "height": h,
