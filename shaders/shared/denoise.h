@@ -5,6 +5,7 @@
 #ifndef RESTIR_SHARED_DENOISE_H
 #define RESTIR_SHARED_DENOISE_H
 
+#include "shared/math_constants.h"  // luminance
 #include "shared/shared_defs.h"
 
 RT_BEGIN_NAMESPACE
@@ -13,9 +14,6 @@ RT_BEGIN_NAMESPACE
 RT_CONST float kDemodulationEpsilon = 0.01f;
 // Added to the denominators of the SVGF edge-stopping exponents (the paper's epsilon).
 RT_CONST float kEdgeStopEpsilon = 1e-4f;
-
-// Rec. 709 luminance of linear RGB.
-RT_FN float luminance(vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 // The albedo the lighting is divided by before filtering and multiplied by afterwards, so that
 // texture detail is not blurred. glTF's metallic F0 is the base colour, so the base colour is

@@ -24,6 +24,7 @@
 #include "gpu_test_util.h"
 #include "scene/camera_path.h"
 #include "scene/loader.h"
+#include "shared/denoise.h"
 
 namespace restir::test {
 namespace {
@@ -390,6 +391,62 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       std::cout << line << std::endl;
       RecordProperty(fmt::format("{}_{}", name, moving ? "moving" : "still"), line);
     }
+  }
+}
+
+// SVGF's variance estimate with each indirect input (issue 16, "measure whether its variance
+// estimate still holds"). SVGF steers its edge-stopping by the luminance variance of the
+// demodulated lighting it estimates from temporal moments (Schied 2017, Section 4.2). With one
+// independent path per frame those moments see independent samples; ReSTIR GI's frames are
+// correlated by temporal reuse, so the moments may see less variance than one frame carries.
+// Measured: R independent runs (disjoint random streams) of frame K of a still camera on
+// builtin:bleed; the per-pixel variance over the runs of the demodulated lighting luminance (no
+// denoiser), against SVGF's `variance` AOV at frame K of the same runs; means over the pixels.
+// Environment: RESTIR_SVGF_VARIANCE_RUNS (default 16), RESTIR_SVGF_VARIANCE_FRAME (K, default 15).
+TEST(RestirGiSvgf, DISABLED_VarianceEstimateAgainstMeasured) {
+  const uint32_t runs = envUint("RESTIR_SVGF_VARIANCE_RUNS", 16), last = envUint("RESTIR_SVGF_VARIANCE_FRAME", 15);
+  const scene::Scene s = scene::loadScene("builtin:bleed");
+  constexpr uint32_t W = 64, H = 48;
+  for (const passes::IndirectMode mode : {passes::IndirectMode::Path, passes::IndirectMode::RestirGi}) {
+    std::vector<MeanVar> measured(size_t(W) * H);
+    double estimated = 0.0;
+    for (uint32_t run = 0; run < runs; ++run) {
+      for (const bool svgf : {false, true}) {
+        render::RendererSettings rs;
+        rs.width = W;
+        rs.height = H;
+        rs.indirect.mode = mode;
+        rs.denoise.mode = svgf ? passes::DenoiseMode::Svgf : passes::DenoiseMode::None;
+        render::Renderer r(gpuContext(), s, rs);
+        for (uint32_t f = 0; f <= last; ++f) {
+          render::FrameInput in;
+          in.camera = in.prevCamera = s.cameras.at(0);
+          in.frameIndex = 100000 * run + f;
+          r.render(in);
+        }
+        if (svgf) {
+          estimated += imageMean(r.readback(Aov::Variance)) / runs;  // the AOV repeats x in rgb
+          continue;
+        }
+        const ImageF lighting = r.readback(Aov::Denoised), albedo = r.readback(Aov::Albedo);
+        for (size_t p = 0; p < measured.size(); ++p) {
+          const glm::vec3 a = shared::demodulationAlbedo(glm::vec3(albedo.rgba[p * 4], albedo.rgba[p * 4 + 1],
+                                                                   albedo.rgba[p * 4 + 2]));
+          const glm::vec3 c(lighting.rgba[p * 4], lighting.rgba[p * 4 + 1], lighting.rgba[p * 4 + 2]);
+          measured[p].add(shared::luminance(c / a));
+        }
+      }
+    }
+    double variance = 0.0;
+    for (const MeanVar& m : measured) variance += m.variance() / double(measured.size());
+    const std::string line = fmt::format(
+        "svgf-variance {} {}x{} frame {} ({} runs): SVGF's estimate {:.4g}, measured per-frame variance {:.4g}, "
+        "ratio {:.3f}",
+        mode == passes::IndirectMode::Path ? "path" : "restir-gi", W, H, last, runs, estimated, variance,
+        estimated / variance);
+    std::cout << line << std::endl;
+    RecordProperty(mode == passes::IndirectMode::Path ? "path" : "restir_gi", line);
+    EXPECT_GT(variance, 0.0);
   }
 }
 
