@@ -28,16 +28,15 @@ RT_CONST uint kSceneBindingEnvironmentAlias = 8u;  // AliasEntry[]: one per map 
 RT_CONST uint kSceneBindingEnvironmentInfo = 9u;   // EnvironmentMapInfo (shared/environment.h)
 RT_CONST uint kSceneBindingTextures = 10u;   // sampler2D[] (bindless, variable count: the last binding)
 
-// ---- Sets 1 and 2: the G-buffer (render/gbuffer.h), all targets rgba32f storage images -------------
+// ---- Sets 1 and 2: the G-buffer (render/gbuffer.h): packed integer targets (shared/gbuffer_pack.h
+// has the formats; passes read them through glsl/gbuffer_access.glsl) and the rgba32f colour ----
 RT_CONST uint kGBufferBindingFrame = 0u;     // uniform FrameConstants
-RT_CONST uint kGBufferBindingPosition = 1u;  // xyz world position (scene units), w linear depth (0 = no surface)
-RT_CONST uint kGBufferBindingNormal = 2u;    // xyz shading normal (normal-mapped, facing the camera side), w roughness
-RT_CONST uint kGBufferBindingGeoNormal = 3u; // xyz geometric normal (same side as shading normal), w metalness
-RT_CONST uint kGBufferBindingAlbedo = 4u;    // rgb base colour (linear), a coverage alpha
-RT_CONST uint kGBufferBindingMotion = 5u;    // xy previous pixel position - current sample position (pixels), z hit instance (-1 none), w primitive id
-RT_CONST uint kGBufferBindingEmission = 6u;  // rgb emitted radiance toward the camera (on a miss: the environment), a material index + 1 (0 = no surface)
-RT_CONST uint kGBufferBindingColor = 7u;     // rgb the beauty image: preview shading, then composite's (single-buffered)
-RT_CONST uint kGBufferTargetCount = 7u;      // position .. color
+RT_CONST uint kGBufferBindingSurface = 1u;   // rgba32ui: linear depth (0 = no surface), shading and geometric normals, roughness, metalness
+RT_CONST uint kGBufferBindingMaterial = 2u;  // rg32ui: base colour (linear), coverage alpha, hit instance
+RT_CONST uint kGBufferBindingShading = 3u;   // rgba32ui: motion vector (pixels), emission toward the camera, material index + 1
+                                             // (this frame only: set 2 binds this frame's too)
+RT_CONST uint kGBufferBindingColor = 4u;     // rgba32f: rgb the beauty image: preview shading, then composite's (single-buffered)
+RT_CONST uint kGBufferTargetCount = 4u;      // surface .. color
 
 // ---- Ray payload locations -----------------------------------------------------------------------------
 RT_CONST int kPayloadPrimary = 0;  // PrimaryPayload (passes/gbuffer/gbuffer_io.h): primary and bounce rays
@@ -54,6 +53,10 @@ struct FrameConstants {
   uint frameIndex;
   vec3 environmentBackground;  // scale of the environment radiance primary rays that miss see:
                                // 1 (--environment-visible on) or 0 (off: black, lighting unchanged)
+  CameraData prevGBufferCamera;  // the camera set 2's surfaces were rendered with (their positions
+                                 // are rebuilt from depth along its rays); render::GBuffer fills it
+  vec2 prevGBufferJitter;        // ... and their primary rays' jitter
+  vec2 pad;
 };
 
 RT_END_NAMESPACE

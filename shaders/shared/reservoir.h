@@ -18,12 +18,14 @@ struct Reservoir {
   float W;          // unbiased contribution weight of Y (set by reservoirFinalize)
 };
 
-// Storage form, 24 bytes: uv quantised to 16 bits each.
+// Storage form, 20 bytes: uv quantised to 16 bits each; wSum is not stored (it is needed only
+// while candidates stream in: reuse reads M, targetPdf and W), so it unpacks as 0. targetPdf, M
+// and W stay fp32: targetPdf spans more than half floats do (a point light close by), and W and
+// M enter every later weight.
 struct PackedReservoir {
   uint lightIndex;
   uint uv;          // unorm16x2
   float targetPdf;
-  float wSum;
   float M;
   float W;
 };
@@ -99,7 +101,6 @@ RT_FN PackedReservoir reservoirPack(Reservoir r) {
   p.lightIndex = r.lightIndex;
   p.uv = packUnorm16x2(r.uv);
   p.targetPdf = r.targetPdf;
-  p.wSum = r.wSum;
   p.M = r.M;
   p.W = r.W;
   return p;
@@ -112,11 +113,11 @@ RT_FN Reservoir reservoirUnpack(PackedReservoir p) {
   r.lightIndex = p.lightIndex;
   r.uv = unpackUnorm16x2(p.uv);
   r.targetPdf = p.targetPdf;
-  r.wSum = p.wSum;
+  r.wSum = 0.0f;
   r.M = p.M;
   r.W = p.W;
-  bool finite = isFiniteFloat(r.targetPdf) && isFiniteFloat(r.wSum) && isFiniteFloat(r.M) && isFiniteFloat(r.W);
-  if (!finite || r.W < 0.0f || r.wSum < 0.0f || r.M < 0.0f || r.targetPdf < 0.0f) return reservoirEmpty();
+  bool finite = isFiniteFloat(r.targetPdf) && isFiniteFloat(r.M) && isFiniteFloat(r.W);
+  if (!finite || r.W < 0.0f || r.M < 0.0f || r.targetPdf < 0.0f) return reservoirEmpty();
   return r;
 }
 

@@ -13,6 +13,7 @@
 #ifndef RESTIR_RESTIR_GI_H
 #define RESTIR_RESTIR_GI_H
 #include "brdf.h"
+#include "gbuffer_pack.h"
 
 RT_BEGIN_NAMESPACE
 
@@ -26,15 +27,28 @@ struct GiReservoir {
   float W;          // unbiased contribution weight: an estimate of 1 / p(w), solid angle at the owner's receiver
 };
 
-// Storage form, 48 bytes (wSum is only needed while streaming).
+// Storage form, 32 bytes (wSum is only needed while streaming): the position, targetPdf and W in
+// fp32 (reconnection needs the exact point; W and pHat enter every later weight), the normal
+// octahedral in snorm16 x 2 (shared/gbuffer_pack.h), the radiance in half floats (clamped to
+// 65504) and M as a half (exact for integers up to 2048). gi_initial.rgen rounds normal and
+// radiance to these (giQuantizeNormal, giQuantizeRadiance) before it evaluates the sample, so
+// what is stored is exactly the sample that was weighed.
 struct PackedGiReservoir {
   vec3 position;
   float targetPdf;
-  vec3 normal;
-  float M;
-  vec3 radiance;
+  uint normal;         // octahedral, snorm16 x 2
+  uint radianceRG;     // half x 2
+  uint radianceBM;     // half radiance.b | half M << 16
   float W;
 };
+
+RT_FN vec3 giQuantizeNormal(vec3 n) { return gbufferUnpackUnitVector(gbufferPackUnitVector(n)); }
+// Non-finite radiance stays as it is (unpacking rejects it); the rest is clamped to [0, 65504].
+RT_FN vec3 giQuantizeRadiance(vec3 l) {
+  vec3 c = clamp(l, vec3(0.0f), vec3(kGBufferHalfMax));
+  vec2 rg = unpackHalf2x16(packHalf2x16(vec2(c.x, c.y)));
+  return vec3(rg.x, rg.y, unpackHalf2x16(packHalf2x16(vec2(c.z, 0.0f))).x);
+}
 
 RT_FN GiReservoir giReservoirEmpty() {
   GiReservoir r;
@@ -80,9 +94,13 @@ RT_FN PackedGiReservoir giReservoirPack(GiReservoir r) {
   PackedGiReservoir p;
   p.position = r.position;
   p.targetPdf = r.targetPdf;
-  p.normal = r.normal;
-  p.M = r.M;
-  p.radiance = r.radiance;
+  p.normal = gbufferPackUnitVector(r.normal);
+  // Non-finite values are kept as non-finite halves, so unpacking still rejects them.
+  vec3 l = min(r.radiance, vec3(kGBufferHalfMax));
+  if (!(isFiniteFloat(r.radiance.x) && isFiniteFloat(r.radiance.y) && isFiniteFloat(r.radiance.z))) l = vec3(-1.0f);
+  p.radianceRG = packHalf2x16(vec2(l.x, l.y));
+  float m = isFiniteFloat(r.M) ? min(r.M, kGBufferHalfMax) : -1.0f;
+  p.radianceBM = (packHalf2x16(vec2(l.z, 0.0f)) & 0xFFFFu) | (packHalf2x16(vec2(m, 0.0f)) << 16u);
   p.W = r.W;
   return p;
 }
@@ -94,11 +112,13 @@ RT_FN bool giFinite3(vec3 v) { return isFiniteFloat(v.x) && isFiniteFloat(v.y) &
 RT_FN GiReservoir giReservoirUnpack(PackedGiReservoir p) {
   GiReservoir r;
   r.position = p.position;
-  r.normal = p.normal;
-  r.radiance = p.radiance;
+  r.normal = gbufferUnpackUnitVector(p.normal);
+  vec2 rg = unpackHalf2x16(p.radianceRG);
+  vec2 bm = vec2(unpackHalf2x16(p.radianceBM & 0xFFFFu).x, unpackHalf2x16(p.radianceBM >> 16u).x);
+  r.radiance = vec3(rg.x, rg.y, bm.x);
   r.targetPdf = p.targetPdf;
   r.wSum = 0.0f;
-  r.M = p.M;
+  r.M = bm.y;
   r.W = p.W;
   bool finite = giFinite3(r.position) && giFinite3(r.normal) && giFinite3(r.radiance) && isFiniteFloat(r.targetPdf) &&
                 isFiniteFloat(r.M) && isFiniteFloat(r.W);

@@ -171,7 +171,8 @@ int runRender(const RenderCommandOptions& options) {
   if (options.freezeFrame >= 0) freezeAnimation(setup.scene, float(options.freezeFrame));
   vk::Context ctx(contextOptions(options.run));
   log::info("device: {} ({})", ctx.deviceInfo().name, ctx.deviceInfo().driver);
-  render::Renderer renderer(ctx, setup.scene, options.frame.renderer);
+  // Only the AOV this run writes gets its AOV-only image (render::AovImages).
+  render::Renderer renderer(ctx, setup.scene, options.frame.renderer, render::aovImagesFor(aov));
   const auto& sceneStats = renderer.gpuScene().stats();
   log::info("scene {}: {} triangles ({} instanced), {} emissive triangles, {} punctual lights; BLAS build {:.2f} ms",
             setup.scene.source, sceneStats.triangles, sceneStats.instancedTriangles,
@@ -209,7 +210,8 @@ int runBench(const BenchCommandOptions& options) {
   checkWritable(options.json);
   Setup setup = loadSetup(options.frame.scene);
   vk::Context ctx(contextOptions(options.run));
-  render::Renderer renderer(ctx, setup.scene, rs);
+  // bench reads back no AOV: none of the AOV-only images (render::AovImages) is allocated.
+  render::Renderer renderer(ctx, setup.scene, rs, render::AovImages::none());
   for (uint32_t f = 0; f < options.warmup; ++f) renderFrame(renderer, setup, f);
   renderer.clearTimings();
   for (uint32_t f = 0; f < options.frames; ++f) renderFrame(renderer, setup, options.warmup + f);

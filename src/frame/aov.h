@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/settings.h"
+#include "render/pass.h"
 
 namespace restir::render {
 
@@ -35,6 +36,18 @@ inline constexpr settings::Choice<Aov> kAovChoices[] = {
 inline bool isRadianceAov(Aov aov) {
   return aov == Aov::Color || aov == Aov::Emission || aov == Aov::Direct || aov == Aov::Indirect ||
          aov == Aov::Denoised;
+}
+
+// The AOV-only images a renderer needs so that `aov` can be read back (render::AovImages): none
+// for the beauty image and the G-buffer channels.
+inline AovImages aovImagesFor(Aov aov) {
+  AovImages a = AovImages::none();
+  a.direct = aov == Aov::Direct;
+  a.indirect = aov == Aov::Indirect;
+  a.directDebug = aov == Aov::Shadowed || aov == Aov::ReservoirM || aov == Aov::ReservoirW;
+  a.giDebug = aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance;
+  a.variance = aov == Aov::Variance;
+  return a;
 }
 
 }  // namespace restir::render

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "shared/gbuffer_pack.h"
 #include "vk/check.h"
 
 namespace restir::render {
@@ -107,14 +108,16 @@ void checkFrameOrder(const std::vector<FramePassInfo>& frame) {
   }
 }
 
-Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings)
+Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings,
+                   const AovImages& aovs)
     : m_ctx(ctx),
       m_settings(settings),
+      m_aovs(aovs),
       m_scene(ctx, scene),
       m_timer(ctx),
       m_gbuffer(ctx, settings.width, settings.height),
-      m_images(ctx, settings.width, settings.height),
-      m_resources{ctx, m_scene, m_gbuffer, m_images},
+      m_images(ctx, settings.width, settings.height, aovs),
+      m_resources{ctx, m_scene, m_gbuffer, m_images, aovs},
       m_sceneUpdate(std::make_unique<SceneUpdatePass>(m_scene)),
       m_gbufferPass(m_resources),
       m_direct(m_resources),
@@ -125,6 +128,12 @@ Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const Rend
       m_composite(m_resources),
       m_reference(m_resources),
       m_traceOnly(m_resources) {
+  // The G-buffer keeps 24 bits of instance and 16 of material slot (shared/gbuffer_pack.h).
+  if (scene.instances.size() >= shared::kGBufferMaxInstances || scene.materials.size() >= shared::kGBufferMaxMaterials) {
+    throw Error(fmt::format("scene {}: {} instances and {} materials; the G-buffer holds at most {} and {}", scene.source,
+                            scene.instances.size(), scene.materials.size(), shared::kGBufferMaxInstances - 1,
+                            shared::kGBufferMaxMaterials - 1));
+  }
   // The frames, in recording order.
   m_realtimeFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_direct, &m_indirect, &m_restirGi, &m_bilateral, &m_svgf, &m_composite};
   m_referenceFrame = {m_sceneUpdate.get(), &m_gbufferPass, &m_reference};
@@ -261,12 +270,20 @@ void Renderer::renderReference(const FrameInput& input, uint32_t samples) {
   m_rendered = true;
 }
 
-ImageF Renderer::readbackTarget(GBufferTarget target) const { return readbackImage(m_gbuffer.target(target)); }
-
-ImageF Renderer::readbackImage(const vk::Image& image) const {
+std::vector<uint32_t> Renderer::readbackWords(const vk::Image& image) const {
   const uint32_t w = image.width(), h = image.height();
-  vk::Buffer staging(m_ctx, VkDeviceSize(w) * h * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback,
-                     "readback");
+  uint32_t words = 0;  // 32-bit words per texel
+  switch (image.format()) {
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+    case VK_FORMAT_R32G32B32A32_UINT: words = 4; break;
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+    case VK_FORMAT_R32G32_SFLOAT:
+    case VK_FORMAT_R32G32_UINT: words = 2; break;
+    case VK_FORMAT_R32_UINT: words = 1; break;
+    default: throw Error(fmt::format("readback: image format {} not supported", int(image.format())));
+  }
+  vk::Buffer staging(m_ctx, VkDeviceSize(w) * h * words * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                     vk::MemoryUsage::Readback, "readback");
   m_ctx.submitAndWait([&](VkCommandBuffer cmd) {
     vk::transitionImage(cmd, image.handle(), VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     VkBufferImageCopy region{};
@@ -277,12 +294,101 @@ ImageF Renderer::readbackImage(const vk::Image& image) const {
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                       VK_ACCESS_HOST_READ_BIT);
   });
-  ImageF raw(w, h);
-  std::memcpy(raw.rgba.data(), staging.mapped(), raw.rgba.size() * sizeof(float));
+  std::vector<uint32_t> out(size_t(w) * h * words);
+  std::memcpy(out.data(), staging.mapped(), out.size() * sizeof(uint32_t));
+  return out;
+}
+
+ImageF Renderer::readbackTarget(GBufferTarget target) const {
+  if (target == GBufferTarget::Color) return readbackImage(m_gbuffer.colorTarget());
+  const uint32_t w = m_gbuffer.width(), h = m_gbuffer.height();
+  ImageF out(w, h);
+  using namespace shared;
+  auto texel4 = [](const std::vector<uint32_t>& words, size_t p) {
+    return uvec4(words[p * 4], words[p * 4 + 1], words[p * 4 + 2], words[p * 4 + 3]);
+  };
+  auto put = [&](size_t p, vec3 v, float a) {
+    out.rgba[p * 4 + 0] = v.x;
+    out.rgba[p * 4 + 1] = v.y;
+    out.rgba[p * 4 + 2] = v.z;
+    out.rgba[p * 4 + 3] = a;
+  };
+  const size_t n = size_t(w) * h;
+  if (target == GBufferTarget::Motion || target == GBufferTarget::Emission) {
+    const std::vector<uint32_t> shading = readbackWords(m_gbuffer.image(GBufferImage::Shading));
+    const std::vector<uint32_t> material =
+        target == GBufferTarget::Motion ? readbackWords(m_gbuffer.image(GBufferImage::Material)) : std::vector<uint32_t>{};
+    for (size_t p = 0; p < n; ++p) {
+      const uvec4 t = texel4(shading, p);
+      if (target == GBufferTarget::Emission) {
+        put(p, gbufferShadingEmission(t), float(gbufferShadingMaterialSlot(t)));
+      } else {
+        const uint instance = gbufferMaterialInstance(uvec2(material[p * 2], material[p * 2 + 1]));
+        const vec2 m = gbufferShadingMotion(t);
+        put(p, vec3(m.x, m.y, instance == kGBufferNoInstance ? -1.0f : float(instance)), 0.0f);
+      }
+    }
+    return out;
+  }
+  if (target == GBufferTarget::Albedo) {
+    const std::vector<uint32_t> material = readbackWords(m_gbuffer.image(GBufferImage::Material));
+    for (size_t p = 0; p < n; ++p) {
+      const uvec2 m(material[p * 2], material[p * 2 + 1]);
+      put(p, gbufferMaterialBaseColor(m), gbufferMaterialAlpha(m));
+    }
+    return out;
+  }
+  const std::vector<uint32_t> surface = readbackWords(m_gbuffer.image(GBufferImage::Surface));
+  const vec2 resolution{float(w), float(h)};
+  for (size_t p = 0; p < n; ++p) {
+    const uvec4 t = texel4(surface, p);
+    const float depth = gbufferSurfaceDepth(t);
+    const bool hit = depth > 0.0f;
+    switch (target) {
+      case GBufferTarget::Position: {
+        const vec2 samplePos(float(p % w) + 0.5f + m_gbuffer.jitter().x, float(p / w) + 0.5f + m_gbuffer.jitter().y);
+        put(p, hit ? gbufferReconstructPosition(m_gbuffer.camera(), samplePos, resolution, depth) : vec3(0.0f), depth);
+        break;
+      }
+      case GBufferTarget::Normal: put(p, hit ? gbufferSurfaceNormal(t) : vec3(0.0f), gbufferSurfaceRoughness(t)); break;
+      default: put(p, hit ? gbufferSurfaceGeoNormal(t) : vec3(0.0f), gbufferSurfaceMetalness(t)); break;
+    }
+  }
+  return out;
+}
+
+ImageF Renderer::readbackImage(const vk::Image& image) const {
+  const std::vector<uint32_t> words = readbackWords(image);
+  ImageF raw(image.width(), image.height());
+  switch (image.format()) {
+    case VK_FORMAT_R32G32B32A32_SFLOAT: std::memcpy(raw.rgba.data(), words.data(), raw.rgba.size() * sizeof(float)); break;
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+      for (size_t i = 0; i < words.size(); ++i) {
+        const glm::vec2 v = glm::unpackHalf2x16(words[i]);
+        raw.rgba[i * 2] = v.x;
+        raw.rgba[i * 2 + 1] = v.y;
+      }
+      break;
+    case VK_FORMAT_R32G32_SFLOAT:
+      for (size_t p = 0; p < words.size() / 2; ++p) {
+        std::memcpy(&raw.rgba[p * 4], &words[p * 2], 2 * sizeof(float));
+        raw.rgba[p * 4 + 2] = 0.0f;
+        raw.rgba[p * 4 + 3] = 1.0f;
+      }
+      break;
+    default: throw Error(fmt::format("readback: image format {} is not a colour image", int(image.format())));
+  }
   return raw;
 }
 
 ImageF Renderer::readback(Aov aov) const {
+  const AovImages needed = aovImagesFor(aov);
+  if ((needed.direct && !m_aovs.direct) || (needed.indirect && !m_aovs.indirect) ||
+      (needed.directDebug && !m_aovs.directDebug) || (needed.giDebug && !m_aovs.giDebug) ||
+      (needed.variance && !m_aovs.variance)) {
+    throw Error(fmt::format("AOV {}: its image was not allocated (the Renderer was made without it)",
+                            settings::formatChoice(aov, settings::Choices<Aov>(kAovChoices))));
+  }
   if (aov == Aov::Variance || aov == Aov::Denoised) {
     const passes::DenoiseMode mode = m_settings.denoise.mode;
     const bool bilateral = mode == passes::DenoiseMode::Bilateral && m_bilateral.output().handle() != VK_NULL_HANDLE;

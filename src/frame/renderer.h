@@ -51,7 +51,10 @@ void checkFrameOrder(const std::vector<FramePassInfo>& frame);
 
 class Renderer {
  public:
-  Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings);
+  // `aovs`: the AOV-only images to allocate (aovImagesFor: only what a front end will read back;
+  // the default keeps them all). readback() of an AOV whose image was not allocated throws.
+  Renderer(const vk::Context& ctx, const scene::Scene& scene, const RendererSettings& settings,
+           const AovImages& aovs = AovImages{});
   ~Renderer();
 
   // Changes settings that need no new resources (everything but width and height, which
@@ -68,14 +71,15 @@ class Renderer {
 
   // Copies an AOV to the CPU: raw values (EXR); `displayAov` maps it for PNG viewing.
   ImageF readback(Aov aov) const;
-  // The raw contents of one G-buffer target (all four channels as shared/bindings.h defines them).
+  // One G-buffer target decoded from its packed storage (shared/gbuffer_pack.h) into the four
+  // float channels render/gbuffer.h lists for GBufferTarget.
   ImageF readbackTarget(GBufferTarget target) const;
-  // Any rgba32f image the renderer owns (GENERAL layout), as it is.
+  // Any colour image the renderer owns (GENERAL layout; rgba32f, rgba16f or rg32f), as floats.
   ImageF readbackImage(const vk::Image& image) const;
 
   // The beauty image (rgba32f storage image, GENERAL layout between frames): what a viewer
   // presents. Valid until the Renderer is destroyed.
-  const vk::Image& outputImage() const { return m_gbuffer.target(GBufferTarget::Color); }
+  const vk::Image& outputImage() const { return m_gbuffer.colorTarget(); }
 
   enum class Frame { Realtime, Reference, TraceOnly };
   // A frame's passes in recording order: each pass's name and declared reads and writes.
@@ -105,9 +109,12 @@ class Renderer {
   bool cameraCut(const shared::CameraData& previous, const shared::CameraData& current) const;
   shared::FrameConstants frameConstants(const FrameInput& input, bool jitter) const;
   std::vector<FramePassInfo> describe(const std::vector<Pass*>& passes) const;
+  // An image's texels as 32-bit words (1, 2 or 4 a texel, by format).
+  std::vector<uint32_t> readbackWords(const vk::Image& image) const;
 
   const vk::Context& m_ctx;
   RendererSettings m_settings;
+  AovImages m_aovs;
   GpuScene m_scene;
   GpuTimer m_timer;
   GBuffer m_gbuffer;

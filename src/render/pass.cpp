@@ -17,13 +17,14 @@ const char* resourceName(Resource r) {
   return "?";
 }
 
-FrameImages::FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height) {
+FrameImages::FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height, const AovImages& aovs) {
   const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
   const VkImageUsageFlags usage =
       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  m_lighting = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "lighting");
-  m_direct = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct");
-  m_indirect = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage, "indirect");
+  const VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  m_lighting = vk::Image(ctx, width, height, format, usage, "lighting");
+  m_direct = vk::Image(ctx, aovs.direct ? width : 1, aovs.direct ? height : 1, format, usage, "direct");
+  m_indirect = vk::Image(ctx, aovs.indirect ? width : 1, aovs.indirect ? height : 1, format, usage, "indirect");
   // GENERAL and black from the start: a frame that skips a pass (--direct preview, --indirect
   // off) leaves its image as it is, and the AOVs read it.
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
@@ -34,6 +35,12 @@ FrameImages::FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height
       vkCmdClearColorImage(cmd, i->handle(), VK_IMAGE_LAYOUT_GENERAL, &black, 1, &range);
     }
   });
+}
+
+uint64_t FrameImages::bytes() const {
+  uint64_t texels = 0;
+  for (const vk::Image* i : {&m_lighting, &m_direct, &m_indirect}) texels += uint64_t(i->width()) * i->height();
+  return texels * 8;
 }
 
 std::vector<VkDescriptorSetLayout> PassResources::setLayouts(VkDescriptorSetLayout pass) const {

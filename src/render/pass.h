@@ -36,15 +36,28 @@ struct PassIo {
   std::vector<Resource> writes;
 };
 
-// The render-size images several passes share (rgba32f storage images, GENERAL layout), owned by
-// the Renderer so that no pass depends on another for them.
+// Which AOV-only images the caller asked for (what Renderer's constructor is given): an image
+// nobody asked for is a 1 x 1 placeholder that its shaders do not write (they store only inside
+// imageSize), so a frame does not carry the memory of debug views it never shows.
+struct AovImages {
+  bool direct = true;       // FrameImages::direct: AOV "direct"
+  bool indirect = true;     // FrameImages::indirect: AOV "indirect"
+  bool directDebug = true;  // DirectLightingPass::debugImage: AOVs "shadowed", "reservoir-m", "reservoir-w"
+  bool giDebug = true;      // RestirGiPass::debugImage: AOVs "gi-reservoir-m", "gi-reservoir-w", "gi-sample-distance"
+  bool variance = true;     // SvgfPass::varianceImage: AOV "variance"
+  static AovImages none() { return {false, false, false, false, false}; }
+};
+
+// The render-size images several passes share (rgba16f storage images, GENERAL layout), owned by
+// the Renderer so that no pass depends on another for them. Radiance is stored as half floats
+// (largest finite 65504; writers clamp to it, so a firefly cannot become an infinity).
 class FrameImages {
  public:
-  FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height);
+  FrameImages(const vk::Context& ctx, uint32_t width, uint32_t height, const AovImages& aovs);
   const vk::Image& lighting() const { return m_lighting; }  // reflected radiance: direct writes it, indirect adds to it; no emission
-  const vk::Image& direct() const { return m_direct; }      // AOV "direct": this frame's direct lighting
-  const vk::Image& indirect() const { return m_indirect; }  // AOV "indirect": this frame's paths of 2+ reflections
-  uint64_t bytes() const { return 3 * m_lighting.width() * uint64_t(m_lighting.height()) * 16; }
+  const vk::Image& direct() const { return m_direct; }      // AOV "direct": this frame's direct lighting (1 x 1 unless asked for)
+  const vk::Image& indirect() const { return m_indirect; }  // AOV "indirect": this frame's paths of 2+ reflections (1 x 1 unless asked for)
+  uint64_t bytes() const;
 
  private:
   vk::Image m_lighting, m_direct, m_indirect;
@@ -56,6 +69,7 @@ struct PassResources {
   const GpuScene& scene;
   const GBuffer& gbuffer;
   const FrameImages& images;
+  AovImages aovs;  // the AOV-only images to allocate (the others are 1 x 1 placeholders)
 
   // The set layouts of a pass's pipelines, in kSet* order: scene, G-buffer, previous G-buffer,
   // then the pass's own when it has one.

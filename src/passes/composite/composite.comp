@@ -13,7 +13,7 @@
 
 layout(local_size_x = kCompositeGroupSize, local_size_y = kCompositeGroupSize) in;
 
-layout(set = kSetPass, binding = kCompositeBindingLighting, rgba32f) uniform readonly image2D uLighting;
+layout(set = kSetPass, binding = kCompositeBindingLighting, rgba16f) uniform readonly image2D uLighting;
 layout(set = kSetPass, binding = kCompositeBindingAccum, rgba32f) uniform writeonly image2D uAccum;
 layout(set = kSetPass, binding = kCompositeBindingHistory, rgba32f) uniform readonly image2D uHistory;
 
@@ -26,19 +26,19 @@ bool finite3(vec3 v) { return !(any(isnan(v)) || any(isinf(v))); }
 void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(pixel, ivec2(uFrame.resolution)))) return;
-  vec3 color = imageLoad(uEmission, pixel).xyz + imageLoad(uLighting, pixel).xyz;
+  vec3 color = gbufferEmission(pixel) + imageLoad(uLighting, pixel).xyz;
   if (!finite3(color)) color = vec3(0.0);
   if (pc.accumulateMode == kAccumulateMean) {
     float n = float(pc.accumulatedFrames) + 1.0;
     if (pc.accumulatedFrames > 0u) color = mix(imageLoad(uHistory, pixel).xyz, color, 1.0 / n);
     imageStore(uAccum, pixel, vec4(color, n));
   } else if (pc.accumulateMode == kAccumulateReprojected) {
-    vec4 position = imageLoad(uPosition, pixel);
+    GBufferSurface s = gbufferSurface(pixel);
     vec3 history = vec3(0.0);
     float n = 0.0;
-    if (pc.historyValid != 0u && position.w > 0.0) {
-      ReprojectionTaps taps = reprojectionTaps(pixel, position.xyz, imageLoad(uNormal, pixel).xyz,
-                                               imageLoad(uMotion, pixel), pc.depthTolerance, pc.normalCosTolerance);
+    if (pc.historyValid != 0u && s.depth > 0.0) {
+      ReprojectionTaps taps = reprojectionTaps(pixel, s.position, s.normal, s.instance, gbufferMotion(pixel),
+                                               pc.depthTolerance, pc.normalCosTolerance);
       for (int k = 0; k < taps.count; ++k) {
         vec4 h = imageLoad(uHistory, taps.pixel[k]);
         history += taps.weight[k] * h.xyz;

@@ -7,8 +7,8 @@
 RT_BEGIN_NAMESPACE
 
 // Set kSetPass (the G-buffer sets: shared/bindings.h):
-RT_CONST uint kCompositeBindingLighting = 0u;  // rgba32f: reflected radiance of this frame (no emission)
-RT_CONST uint kCompositeBindingAccum = 1u;     // rgba32f: this frame's accumulation (rgb mean, a frames)
+RT_CONST uint kCompositeBindingLighting = 0u;  // rgba16f: reflected radiance of this frame (no emission): lighting or a denoiser output
+RT_CONST uint kCompositeBindingAccum = 1u;     // rgba32f: this frame's accumulation (rgb mean, a frames; made when --accumulate first runs)
 RT_CONST uint kCompositeBindingHistory = 2u;   // rgba32f: last frame's accumulation (ping-pong partner)
 
 RT_CONST uint kCompositeGroupSize = 8u;

@@ -17,12 +17,6 @@ const uint32_t kComposite[] =
 
 CompositePass::CompositePass(const render::PassResources& resources) : m_resources(resources) {
   const vk::Context& ctx = resources.ctx;
-  const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
-  const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  for (uint32_t i = 0; i < 2; ++i) {
-    m_accum[i] = vk::Image(ctx, resources.width(), resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage,
-                           i == 0 ? "accumulation 0" : "accumulation 1");
-  }
   const VkShaderStageFlags stages = VK_SHADER_STAGE_COMPUTE_BIT;
   for (uint32_t parity = 0; parity < 2; ++parity) {
     m_sets[parity] = vk::DescriptorSet(ctx,
@@ -30,6 +24,23 @@ CompositePass::CompositePass(const render::PassResources& resources) : m_resourc
                                         {shared::kCompositeBindingAccum, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
                                         {shared::kCompositeBindingHistory, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages}},
                                        0, "composite");
+  }
+  allocateAccumulation(1, 1);
+  m_pipeline = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kComposite), resources.setLayouts(m_sets[0].layout()),
+                                                     uint32_t(sizeof(shared::CompositeConstants)), "composite");
+}
+
+CompositePass::~CompositePass() = default;
+
+void CompositePass::allocateAccumulation(uint32_t width, uint32_t height) {
+  const vk::Context& ctx = m_resources.ctx;
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
+  const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  for (uint32_t i = 0; i < 2; ++i) {
+    m_accum[i] = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage,
+                           i == 0 ? "accumulation 0" : "accumulation 1");
+  }
+  for (uint32_t parity = 0; parity < 2; ++parity) {
     m_sets[parity].writeStorageImage(shared::kCompositeBindingAccum, m_accum[parity].view());
     m_sets[parity].writeStorageImage(shared::kCompositeBindingHistory, m_accum[1 - parity].view());
   }
@@ -38,11 +49,7 @@ CompositePass::CompositePass(const render::PassResources& resources) : m_resourc
       vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
     }
   });
-  m_pipeline = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kComposite), resources.setLayouts(m_sets[0].layout()),
-                                                     uint32_t(sizeof(shared::CompositeConstants)), "composite");
 }
-
-CompositePass::~CompositePass() = default;
 
 bool CompositePass::enabled(const render::RendererSettings& settings) const {
   return settings.direct.mode != DirectMode::Preview;
@@ -82,6 +89,11 @@ void CompositePass::record(render::FrameContext& frame) {
     c.maxHistory = 1.0f / (1.0f - w);
     c.depthTolerance = s.denoise.svgf.depthTolerance;
     c.normalCosTolerance = std::cos(glm::radians(s.denoise.svgf.normalToleranceDegrees));
+  }
+  if (c.accumulateMode != shared::kAccumulateOff &&
+      (m_accum[0].width() != m_resources.width() || m_accum[0].height() != m_resources.height())) {
+    allocateAccumulation(m_resources.width(), m_resources.height());  // before the sets are bound
+    c.historyValid = 0u;
   }
   {
     const auto scope = frame.timer.scope(frame.cmd, "composite");

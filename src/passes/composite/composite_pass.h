@@ -29,12 +29,16 @@ class CompositePass : public render::Pass {
   // Drops the accumulation (new settings, a camera cut the front end knows of).
   void resetHistory() override;
 
-  // The accumulation the last accumulating frame wrote: rgb mean, a frames of history.
+  // The accumulation the last accumulating frame wrote: rgb mean, a frames of history (1 x 1
+  // placeholders until a frame accumulates: most runs never do).
   const vk::Image& accumulationImage() const { return m_accum[m_parity ^ 1u]; }
   uint32_t accumulatedFrames() const { return m_accumulated; }
 
  private:
   VkDescriptorSet setFor(const vk::Image& lighting);
+  // Makes the accumulation images `width` x `height` (rgba32f: a running mean of many frames
+  // keeps fp32) and points the sets at them.
+  void allocateAccumulation(uint32_t width, uint32_t height);
 
   render::PassResources m_resources;
   vk::Image m_accum[2];  // accumulation ping-pong: a frame writes m_accum[m_parity]

@@ -6,8 +6,8 @@
 
 layout(local_size_x = kDenoiseGroupSize, local_size_y = kDenoiseGroupSize) in;
 
-layout(set = kSetPass, binding = kBilateralBindingInput, rgba32f) uniform readonly image2D uInput;
-layout(set = kSetPass, binding = kBilateralBindingOutput, rgba32f) uniform writeonly image2D uOutput;
+layout(set = kSetPass, binding = kBilateralBindingInput, rgba16f) uniform readonly image2D uInput;
+layout(set = kSetPass, binding = kBilateralBindingOutput, rgba16f) uniform writeonly image2D uOutput;
 
 layout(push_constant, scalar) uniform PushBlock { BilateralConstants pc; };
 
@@ -19,13 +19,14 @@ vec3 demodulated(ivec2 q) {
 void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (!inScreen(pixel)) return;
-  vec4 position = imageLoad(uPosition, pixel);
-  if (!hasSurface(position)) {
-    imageStore(uOutput, pixel, vec4(sanitize(imageLoad(uInput, pixel).xyz), 1.0));
+  float depth = gbufferDepth(pixel);
+  if (!(depth > 0.0)) {
+    imageStore(uOutput, pixel, toHalfRange(vec4(sanitize(imageLoad(uInput, pixel).xyz), 1.0)));
     return;
   }
-  vec3 normal = imageLoad(uNormal, pixel).xyz;
-  float sigmaWorld = pc.sigmaPosition * position.w;
+  vec3 position = gbufferPosition(pixel);
+  vec3 normal = gbufferNormal(pixel);
+  float sigmaWorld = pc.sigmaPosition * depth;
   int r = min(pc.radius, int(kBilateralMaxRadius));
   vec3 sum = vec3(0.0);
   float weightSum = 0.0;
@@ -33,11 +34,12 @@ void main() {
     for (int dx = -r; dx <= r; ++dx) {
       ivec2 q = pixel + ivec2(dx, dy);
       if (!inScreen(q)) continue;
-      vec4 pq = imageLoad(uPosition, q);
-      if (!hasSurface(pq)) continue;
-      vec3 d = pq.xyz - position.xyz;
+      uvec4 gq = imageLoad(uGSurface, q);
+      float dq = gbufferSurfaceDepth(gq);
+      if (!(dq > 0.0)) continue;
+      vec3 d = gbufferReconstructPosition(uFrame.camera, gbufferSamplePos(q), uFrame.resolution, dq) - position;
       float w = gaussianWeight(float(dx * dx + dy * dy), pc.sigmaSpatial) * gaussianWeight(dot(d, d), sigmaWorld) *
-                normalWeight(normal, imageLoad(uNormal, q).xyz, pc.normalPower);
+                normalWeight(normal, gbufferSurfaceNormal(gq), pc.normalPower);
       if (w <= 0.0) continue;
       sum += w * demodulated(q);
       weightSum += w;
@@ -46,5 +48,5 @@ void main() {
   // The centre tap has weight 1, so weightSum >= 1.
   vec3 filtered = sum / weightSum;
   if (pc.demodulate != 0u) filtered *= albedoAt(pixel);
-  imageStore(uOutput, pixel, vec4(filtered, 1.0));
+  imageStore(uOutput, pixel, toHalfRange(vec4(filtered, 1.0)));
 }

@@ -33,7 +33,7 @@ void BilateralPass::record(render::FrameContext& frame) {
     const vk::Context& ctx = m_resources.ctx;
     const vk::MemoryScope memory(ctx, vk::MemoryCategory::Denoiser);
     const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    m_output = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage,
+    m_output = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R16G16B16A16_SFLOAT, usage,
                          "bilateral");
     vk::transitionImage(frame.cmd, m_output.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
     const VkShaderStageFlags stages = VK_SHADER_STAGE_COMPUTE_BIT;

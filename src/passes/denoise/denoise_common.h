@@ -7,12 +7,11 @@
 #include "glsl/gbuffer_access.glsl"
 #include "passes/denoise/denoise_io.h"
 
-// Linear depth > 0 where the primary ray hit a surface.
-bool hasSurface(vec4 position) { return position.w > 0.0; }
 bool finite3(vec3 v) { return !(any(isnan(v)) || any(isinf(v))); }
 // Non-finite lighting (a stray NaN from a lighting pass) is treated as black, so that one bad
 // pixel does not spread over the filter window.
 vec3 sanitize(vec3 c) { return finite3(c) ? max(c, vec3(0.0)) : vec3(0.0); }
-vec3 albedoAt(ivec2 p) { return demodulationAlbedo(imageLoad(uAlbedo, p).xyz); }
+vec3 albedoAt(ivec2 p) { return demodulationAlbedo(gbufferBaseColor(p)); }
+
 
 #endif

@@ -9,8 +9,8 @@ RT_BEGIN_NAMESPACE
 RT_CONST uint kDenoiseGroupSize = 8u;  // 8x8 threads per workgroup
 
 // ---- Joint bilateral (bilateral.comp), set kSetPass ----
-RT_CONST uint kBilateralBindingInput = 0u;   // rgba32f: noisy lighting (composite_io.h's lighting image)
-RT_CONST uint kBilateralBindingOutput = 1u;  // rgba32f: filtered lighting, a = 1
+RT_CONST uint kBilateralBindingInput = 0u;   // rgba16f: noisy lighting (composite_io.h's lighting image)
+RT_CONST uint kBilateralBindingOutput = 1u;  // rgba16f: filtered lighting, a = 1
 RT_CONST uint kBilateralMaxRadius = 16u;     // largest window half-width (pixels)
 
 struct BilateralConstants {
@@ -27,16 +27,19 @@ struct BilateralConstants {
 
 // ---- SVGF (svgf_*.comp), set kSetPass. Each binding's format is stated here once; svgf_pass.cpp
 // creates the images with it and svgf_common.h declares them with the matching qualifier. ----
-RT_CONST uint kSvgfBindingLighting = 0u;      // rgba32f: noisy lighting of this frame
-RT_CONST uint kSvgfBindingPrevColor = 1u;     // rgba16f: last frame's colour history (demodulated, first a-trous output)
-RT_CONST uint kSvgfBindingPrevMoments = 2u;   // rgba32f: last frame's moments (x mu_1, y mu_2, z history length)
-RT_CONST uint kSvgfBindingMoments = 3u;       // rgba32f: this frame's moments, same layout
-RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba16f: temporally integrated demodulated colour, a = 1
-RT_CONST uint kSvgfBindingDepth = 5u;         // rgba32ui: the edge-stopping guide: x linear depth (float bits), y half2 |dz/dx| |dz/dy|, z octahedral normal (snorm16 x 2), w 1 if a surface
-RT_CONST uint kSvgfBindingVariance = 6u;      // rgba32f: x luminance variance (Section 4.2), y history length (the `variance` AOV)
+RT_CONST uint kSvgfBindingLighting = 0u;      // rgba16f: noisy lighting of this frame
+RT_CONST uint kSvgfBindingPrevColor = 1u;     // rgba16f: last frame's colour history (rgb demodulated first a-trous output, a history length)
+RT_CONST uint kSvgfBindingPrevMoments = 2u;   // rg32f: last frame's luminance moments (x mu_1, y mu_2)
+RT_CONST uint kSvgfBindingMoments = 3u;       // rg32f: this frame's moments, same layout
+RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba16f: temporally integrated demodulated colour, a history length
+                                              // (the image level 0 writes its output to: it is dead by then)
+RT_CONST uint kSvgfBindingDepth = 5u;         // r32ui: the guide's depth gradient, half2 |dz/dx| |dz/dy| (depth and normal: the G-buffer)
+RT_CONST uint kSvgfBindingVariance = 6u;      // rgba32f: x luminance variance (Section 4.2), y history length (the `variance`
+                                              // AOV; a 1 x 1 placeholder unless asked for)
 RT_CONST uint kSvgfBindingAtrousIn = 7u;      // rgba16f: a-trous input, rgb demodulated colour, a variance
-RT_CONST uint kSvgfBindingAtrousOut = 8u;     // rgba16f: a-trous output, same layout
-RT_CONST uint kSvgfBindingOutput = 9u;        // rgba32f: the denoised lighting (last iteration, modulated by albedo)
+RT_CONST uint kSvgfBindingAtrousOut = 8u;     // rgba16f: a-trous output, same layout; the last level's is the denoised
+                                              // lighting (modulated by albedo, a = 1)
+RT_CONST uint kSvgfBindingColor = 9u;         // rgba16f: this frame's colour history, written by level 0
 RT_CONST uint kSvgfMaxIterations = 8u;        // a-trous levels at most
 
 struct SvgfConstants {
@@ -50,7 +53,7 @@ struct SvgfConstants {
   float normalPower;       // sigma_n of Eq. 4 (128)
   float sigmaLuminance;    // sigma_l of Eq. 5 (4)
   int stepSize;            // a-trous: 2^i pixels between taps
-  uint lastIteration;      // a-trous: 1 = also write the output, multiplied by albedo
+  uint lastIteration;      // a-trous: 1 = write the output multiplied by albedo (the denoised lighting)
   uint spatialHistory;     // variance: below this history length, estimate spatially over 7x7 (4)
 };
 

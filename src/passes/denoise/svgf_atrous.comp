@@ -2,7 +2,10 @@
 // One level of SVGF's edge-avoiding a-trous wavelet filter (Schied et al. 2017, Section 4.3):
 // a 5x5 B3-spline kernel h with taps 2^i pixels apart, weighted by w_z w_n w_l (Eqs. 3-5);
 // colour c' = sum h w c / sum h w, variance Var' = sum h^2 w^2 Var / (sum h w)^2 (Eq. 2 and the
-// text below it). The last level multiplies the colour back by the albedo into the output.
+// text below it). Level 0 (step 1) also writes next frame's colour history (rgb its output, a the
+// history length the reprojection stage left in the integrated image, which is level 0's own
+// output image: each pixel reads its alpha before writing). The last level writes its output
+// multiplied back by the albedo: the denoised lighting.
 #include "passes/denoise/svgf_common.h"
 
 // g_3x3(Var(l(p))): the 3x3 Gaussian of the variance around p, over pixels with a surface.
@@ -12,7 +15,7 @@ float prefilteredVariance(ivec2 pixel) {
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       ivec2 q = pixel + ivec2(dx, dy);
-      if (!inScreen(q) || imageLoad(uGuide, q).w == 0u) continue;
+      if (!inScreen(q) || !(gbufferDepth(q) > 0.0)) continue;
       float w = gaussian3Weight(dx) * gaussian3Weight(dy);
       sum += w * imageLoad(uAtrousIn, q).w;
       weightSum += w;
@@ -26,9 +29,11 @@ void main() {
   if (!inScreen(pixel)) return;
   vec4 centre = imageLoad(uAtrousIn, pixel);
   Guide guide = loadGuide(pixel);
+  bool historyLevel = pc.stepSize == 1;
+  float historyLength = historyLevel ? imageLoad(uIntegrated, pixel).w : 0.0;
   if (!guide.valid) {
-    imageStore(uAtrousOut, pixel, centre);  // already in half range
-    if (pc.lastIteration != 0u) imageStore(uOutput, pixel, vec4(centre.xyz, 1.0));
+    if (historyLevel) imageStore(uColorHistory, pixel, vec4(centre.xyz, 0.0));
+    imageStore(uAtrousOut, pixel, pc.lastIteration != 0u ? vec4(centre.xyz, 1.0) : centre);  // already in half range
     return;
   }
   float l = luminance(centre.xyz);
@@ -54,6 +59,7 @@ void main() {
   }
   // The centre tap has w = h(0) > 0.
   vec4 filtered = vec4(colorSum / weightSum, varianceSum / (weightSum * weightSum));
-  imageStore(uAtrousOut, pixel, toHalfRange(filtered));
-  if (pc.lastIteration != 0u) imageStore(uOutput, pixel, vec4(filtered.xyz * albedoAt(pixel), 1.0));
+  filtered = toHalfRange(filtered);
+  if (historyLevel) imageStore(uColorHistory, pixel, vec4(filtered.xyz, historyLength));
+  imageStore(uAtrousOut, pixel, pc.lastIteration != 0u ? toHalfRange(vec4(filtered.xyz * albedoAt(pixel), 1.0)) : filtered);
 }

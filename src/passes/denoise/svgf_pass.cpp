@@ -33,38 +33,41 @@ void SvgfPass::allocate(VkCommandBuffer cmd) {
   const vk::MemoryScope memory(ctx, vk::MemoryCategory::Denoiser);
   const render::GBuffer& gbuffer = m_resources.gbuffer;
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  auto image = [&](const char* name) {
-    return vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, name);
+  auto image = [&](VkFormat format, const char* name) {
+    return vk::Image(ctx, gbuffer.width(), gbuffer.height(), format, usage, name);
   };
-  auto half = [&](const char* name) {  // svgf_common.h: colour history and a-trous levels
-    return vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R16G16B16A16_SFLOAT, usage, name);
-  };
-  m_color = {half("svgf colour history 0"), half("svgf colour history 1")};
-  m_moments = {image("svgf moments 0"), image("svgf moments 1")};
-  m_integrated = half("svgf integrated");
-  m_depth = vk::Image(ctx, gbuffer.width(), gbuffer.height(), VK_FORMAT_R32G32B32A32_UINT, usage, "svgf guide");
-  m_variance = image("svgf variance");
-  m_ping = half("svgf ping");
-  m_pong = half("svgf pong");
-  m_output = image("svgf output");
-  for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_integrated, &m_depth,
-                             &m_variance, &m_ping, &m_pong, &m_output}) {
+  // Formats: denoise_io.h. 52 bytes a pixel: colour history 2 x 8, moments 2 x 8, ping and pong
+  // 2 x 8 (pong also holds the integrated colour until level 0 overwrites it, and one of the two
+  // the denoised output), the depth-gradient guide 4.
+  const VkFormat half = VK_FORMAT_R16G16B16A16_SFLOAT;
+  m_color = {image(half, "svgf colour history 0"), image(half, "svgf colour history 1")};
+  m_moments = {image(VK_FORMAT_R32G32_SFLOAT, "svgf moments 0"), image(VK_FORMAT_R32G32_SFLOAT, "svgf moments 1")};
+  m_depth = image(VK_FORMAT_R32_UINT, "svgf guide");
+  const bool variance = m_resources.aovs.variance;  // else a 1 x 1 placeholder (render::AovImages)
+  m_variance = vk::Image(ctx, variance ? gbuffer.width() : 1, variance ? gbuffer.height() : 1,
+                         VK_FORMAT_R32G32B32A32_SFLOAT, usage, "svgf variance");
+  m_ping = image(half, "svgf ping");
+  m_pong = image(half, "svgf pong");
+  for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_depth, &m_variance, &m_ping,
+                             &m_pong}) {
     vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
   }
 
   const VkShaderStageFlags stages = VK_SHADER_STAGE_COMPUTE_BIT;
   std::vector<vk::DescriptorSet::Binding> bindings;
-  for (uint32_t b = shared::kSvgfBindingLighting; b <= shared::kSvgfBindingOutput; ++b) {
+  for (uint32_t b = shared::kSvgfBindingLighting; b <= shared::kSvgfBindingColor; ++b) {
     bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages});
   }
   for (uint32_t parity = 0; parity < 2; ++parity) {
     auto& sets = m_sets[parity];
     for (auto& set : sets) set = vk::DescriptorSet(ctx, bindings, 0, "svgf");
-    writeSet(sets[0], parity, m_integrated, m_ping);
-    // Level i reads level i - 1's output; level 0 writes the colour history.
+    // Reprojection writes the integrated colour into pong, variance reads it and writes ping.
+    writeSet(sets[0], parity, m_pong, m_ping);
+    // Level i reads level i - 1's output (level 0: ping) and writes the other image: pong for even
+    // levels, ping for odd ones; level 0 also writes the colour history.
     const vk::Image* in = &m_ping;
     for (uint32_t i = 0; i < shared::kSvgfMaxIterations; ++i) {
-      const vk::Image* out = i == 0 ? &m_color[parity] : (i % 2 ? &m_pong : &m_ping);
+      const vk::Image* out = levelOutput(i);
       writeSet(sets[1 + i], parity, *in, *out);
       in = out;
     }
@@ -84,12 +87,12 @@ void SvgfPass::writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image
   set.writeStorageImage(shared::kSvgfBindingPrevColor, m_color[1 - parity].view());
   set.writeStorageImage(shared::kSvgfBindingPrevMoments, m_moments[1 - parity].view());
   set.writeStorageImage(shared::kSvgfBindingMoments, m_moments[parity].view());
-  set.writeStorageImage(shared::kSvgfBindingIntegrated, m_integrated.view());
+  set.writeStorageImage(shared::kSvgfBindingIntegrated, m_pong.view());
   set.writeStorageImage(shared::kSvgfBindingDepth, m_depth.view());
   set.writeStorageImage(shared::kSvgfBindingVariance, m_variance.view());
   set.writeStorageImage(shared::kSvgfBindingAtrousIn, atrousIn.view());
   set.writeStorageImage(shared::kSvgfBindingAtrousOut, atrousOut.view());
-  set.writeStorageImage(shared::kSvgfBindingOutput, m_output.view());
+  set.writeStorageImage(shared::kSvgfBindingColor, m_color[parity].view());
 }
 
 void SvgfPass::record(render::FrameContext& frame) {
@@ -126,7 +129,8 @@ void SvgfPass::record(render::FrameContext& frame) {
   }
   m_historyValid = true;
   m_parity ^= 1u;
-  frame.composited = &m_output;
+  m_output = levelOutput(levels - 1);
+  frame.composited = m_output;
 }
 
 }  // namespace restir::passes

@@ -36,10 +36,12 @@ class SvgfPass : public render::Pass {
   void skipped() override { m_historyValid = false; }  // a frame without SVGF: its history went stale
   void resetHistory() override { m_historyValid = false; }
 
-  // rgba32f, GENERAL layout: the denoised lighting (no emission).
-  const vk::Image& output() const { return m_output; }
+  // rgba16f, GENERAL layout: the denoised lighting (no emission) of the last frame (the last
+  // a-trous level's output image: ping or pong).
+  const vk::Image& output() const { return *m_output; }
   // rgba32f: x the luminance variance that guided this frame's filter (after the spatial
-  // estimate, before the a-trous levels), y the history length in frames.
+  // estimate, before the a-trous levels), y the history length in frames (1 x 1 unless the
+  // variance AOV was asked for: render::AovImages).
   const vk::Image& varianceImage() const { return m_variance; }
   bool allocated() const { return m_reproject != nullptr; }
 
@@ -49,11 +51,13 @@ class SvgfPass : public render::Pass {
   static constexpr size_t kSetsPerParity = 1 + shared::kSvgfMaxIterations;
   void allocate(VkCommandBuffer cmd);
   void writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image& atrousIn, const vk::Image& atrousOut);
+  const vk::Image* levelOutput(uint32_t level) const { return level % 2 ? &m_ping : &m_pong; }
 
   render::PassResources m_resources;
   std::array<vk::Image, 2> m_color;    // colour history (level 0 output), ping-pong by parity
-  std::array<vk::Image, 2> m_moments;  // mu_1, mu_2, history length, ping-pong by parity
-  vk::Image m_integrated, m_depth, m_variance, m_ping, m_pong, m_output;  // m_depth: the guide (rgba32ui)
+  std::array<vk::Image, 2> m_moments;  // mu_1, mu_2, ping-pong by parity
+  vk::Image m_depth, m_variance, m_ping, m_pong;  // m_depth: the guide's depth gradient (r32ui)
+  const vk::Image* m_output = &m_pong;             // the last level's output image
   std::array<std::array<vk::DescriptorSet, kSetsPerParity>, 2> m_sets;
   std::unique_ptr<vk::ComputePipeline> m_reproject, m_varianceEstimate, m_atrous;
   uint32_t m_parity = 0;

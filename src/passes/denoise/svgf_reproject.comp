@@ -2,8 +2,8 @@
 // SVGF temporal accumulation (Schied et al. 2017, Section 4.1): reprojects last frame's colour
 // history and luminance moments through the motion vectors (passes/gbuffer/reprojection.glsl
 // rejects taps whose previous surface differs in instance, depth or normal), and blends with
-// this frame's demodulated lighting by Eq. 1. Also writes the edge-stopping guide
-// (depth, depth gradient, normal; svgf_common.h) the later stages read.
+// this frame's demodulated lighting by Eq. 1. Writes the integrated colour with the history
+// length in alpha, the moments, and the depth gradient of the edge-stopping guide (svgf_common.h).
 #include "passes/denoise/svgf_common.h"
 #include "passes/gbuffer/reprojection.glsl"
 
@@ -14,8 +14,8 @@ float depthSlope(ivec2 pixel, float z, ivec2 d) {
   for (int s = -1; s <= 1; s += 2) {
     ivec2 q = pixel + s * d;
     if (!inScreen(q)) continue;
-    vec4 pq = imageLoad(uPosition, q);
-    if (hasSurface(pq)) best = min(best, abs(pq.w - z));
+    float zq = gbufferDepth(q);
+    if (zq > 0.0) best = min(best, abs(zq - z));
   }
   return best < 1e30 ? best : 0.0;
 }
@@ -23,41 +23,44 @@ float depthSlope(ivec2 pixel, float z, ivec2 d) {
 void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (!inScreen(pixel)) return;
-  vec4 position = imageLoad(uPosition, pixel);
+  GBufferSurface s = gbufferSurface(pixel);
   vec3 lighting = sanitize(imageLoad(uLighting, pixel).xyz);
-  if (!hasSurface(position)) {
+  if (!(s.depth > 0.0)) {
     imageStore(uGuide, pixel, uvec4(0u));
-    imageStore(uIntegrated, pixel, toHalfRange(vec4(lighting, 1.0)));
+    imageStore(uIntegrated, pixel, toHalfRange(vec4(lighting, 0.0)));
     imageStore(uMoments, pixel, vec4(0.0));
     return;
   }
-  float z = position.w;
+  float z = s.depth;
 
   vec3 color = lighting / albedoAt(pixel);
   float l = luminance(color);
   vec2 moments = vec2(l, l * l);
 
-  vec3 normal = imageLoad(uNormal, pixel).xyz;
-  imageStore(uGuide, pixel, packGuide(z, vec2(depthSlope(pixel, z, ivec2(1, 0)), depthSlope(pixel, z, ivec2(0, 1))), normal));
-  vec4 motion = imageLoad(uMotion, pixel);
+  vec3 normal = s.normal;
+  imageStore(uGuide, pixel, uvec4(packGuide(vec2(depthSlope(pixel, z, ivec2(1, 0)), depthSlope(pixel, z, ivec2(0, 1)))), 0u, 0u, 0u));
   vec3 prevColor = vec3(0.0);
-  vec3 prevMoments = vec3(0.0);  // mu_1, mu_2, history length
+  float prevLength = 0.0;        // the colour history's alpha
+  vec2 prevMoments = vec2(0.0);  // mu_1, mu_2
   bool hasHistory = false;
   if (pc.historyValid != 0u) {
-    ReprojectionTaps taps = reprojectionTaps(pixel, position.xyz, normal, motion, pc.depthTolerance, pc.normalTolerance);
+    ReprojectionTaps taps = reprojectionTaps(pixel, s.position, normal, s.instance, gbufferMotion(pixel),
+                                             pc.depthTolerance, pc.normalTolerance);
     for (int k = 0; k < taps.count; ++k) {
-      prevColor += taps.weight[k] * imageLoad(uPrevColor, taps.pixel[k]).xyz;
-      prevMoments += taps.weight[k] * imageLoad(uPrevMoments, taps.pixel[k]).xyz;
+      vec4 history = imageLoad(uPrevColor, taps.pixel[k]);
+      prevColor += taps.weight[k] * history.xyz;
+      prevLength += taps.weight[k] * history.w;
+      prevMoments += taps.weight[k] * imageLoad(uPrevMoments, taps.pixel[k]).xy;
     }
     hasHistory = taps.count > 0;
   }
   float historyLength = 1.0;
   if (hasHistory) {
-    historyLength = min(prevMoments.z + 1.0, pc.maxHistory);
+    historyLength = min(prevLength + 1.0, pc.maxHistory);
     // Eq. 1, for the colour and the two moments.
     color = mix(prevColor, color, temporalAlpha(historyLength, pc.temporalAlpha));
-    moments = mix(prevMoments.xy, moments, temporalAlpha(historyLength, pc.momentsAlpha));
+    moments = mix(prevMoments, moments, temporalAlpha(historyLength, pc.momentsAlpha));
   }
-  imageStore(uIntegrated, pixel, toHalfRange(vec4(color, 1.0)));
-  imageStore(uMoments, pixel, vec4(moments, historyLength, 0.0));
+  imageStore(uIntegrated, pixel, toHalfRange(vec4(color, historyLength)));
+  imageStore(uMoments, pixel, vec4(moments, 0.0, 0.0));
 }

@@ -3,7 +3,7 @@
 // mu_2 - mu_1^2 of the temporally integrated moments; while the history is shorter than
 // pc.spatialHistory frames, moments and colour are instead estimated over a 7x7 window with
 // depth and normal edge-stopping (as the paper's "spatial fallback"). Writes the a-trous input
-// (rgb colour, a variance) and the variance AOV.
+// (rgb colour, a variance) and the variance AOV (when asked for).
 #include "passes/denoise/svgf_common.h"
 
 // Luminance edge-stopping of the spatial estimate: no variance exists yet, so differences are
@@ -18,10 +18,10 @@ void main() {
   vec4 moments = imageLoad(uMoments, pixel);
   if (!guide.valid) {
     imageStore(uAtrousOut, pixel, toHalfRange(vec4(integrated.xyz, 0.0)));
-    imageStore(uVariance, pixel, vec4(0.0, 0.0, 0.0, 1.0));
+    storeVarianceAov(pixel, vec4(0.0, 0.0, 0.0, 1.0));
     return;
   }
-  float historyLength = moments.z;
+  float historyLength = integrated.w;
   vec3 color = integrated.xyz;
   float variance;
   if (historyLength < float(pc.spatialHistory)) {
@@ -53,5 +53,5 @@ void main() {
     variance = varianceFromMoments(moments.x, moments.y);
   }
   imageStore(uAtrousOut, pixel, toHalfRange(vec4(color, variance)));
-  imageStore(uVariance, pixel, vec4(variance, historyLength, 0.0, 1.0));
+  storeVarianceAov(pixel, vec4(variance, historyLength, 0.0, 1.0));
 }

@@ -20,20 +20,21 @@ struct ReprojectionTaps {
 };
 
 // Whether last frame's pixel q saw the surface at expectedDepth with this normal and instance.
-bool historyConsistent(ivec2 q, float expectedDepth, vec3 normal, float instance, float depthTolerance,
+bool historyConsistent(ivec2 q, float expectedDepth, vec3 normal, uint instance, float depthTolerance,
                        float normalCosTolerance) {
   if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, ivec2(uFrame.resolution)))) return false;
-  vec4 prevPosition = imageLoad(uPrevPosition, q);
-  if (prevPosition.w <= 0.0) return false;
-  if (imageLoad(uPrevMotion, q).z != instance) return false;
-  if (abs(prevPosition.w - expectedDepth) > depthTolerance * expectedDepth) return false;
-  return dot(normal, imageLoad(uPrevNormal, q).xyz) >= normalCosTolerance;
+  uvec4 prevSurface = imageLoad(uPrevGSurface, q);
+  float prevDepth = gbufferSurfaceDepth(prevSurface);
+  if (prevDepth <= 0.0) return false;
+  if (gbufferPrevInstance(q) != instance) return false;
+  if (abs(prevDepth - expectedDepth) > depthTolerance * expectedDepth) return false;
+  return dot(normal, gbufferSurfaceNormal(prevSurface)) >= normalCosTolerance;
 }
 
-// The history taps of `pixel`, whose surface is at world `position` with shading `normal`,
-// seen in last frame through motion vector `motion` (G-buffer motion target: xy pixels, z instance).
-ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, vec4 motion, float depthTolerance,
-                                  float normalCosTolerance) {
+// The history taps of `pixel`, whose surface is at world `position` with shading `normal` on
+// `instance`, seen in last frame through motion vector `motion` (pixels; glsl/gbuffer_access.glsl).
+ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, uint instance, vec2 motion,
+                                  float depthTolerance, float normalCosTolerance) {
   ReprojectionTaps t;
   t.count = 0;
   // Static surfaces: the depth last frame's camera saw this point at. (A moving instance also
@@ -44,7 +45,7 @@ ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, vec4 
   // pixel's centre was: the motion vector is measured from the jittered sample, but over a
   // fraction of a pixel the motion field is smooth, so centre + motion (not sample + motion,
   // which would resample the history at a random sub-pixel offset every frame and blur it).
-  vec2 prevPos = vec2(pixel) + vec2(0.5) + motion.xy;
+  vec2 prevPos = vec2(pixel) + vec2(0.5) + motion;
   vec2 f = prevPos - vec2(0.5);
   ivec2 base = ivec2(floor(f));
   vec2 frac = f - vec2(base);
@@ -53,7 +54,7 @@ ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, vec4 
     for (int i = 0; i <= 1; ++i) {
       ivec2 q = base + ivec2(i, j);
       float w = (i == 0 ? 1.0 - frac.x : frac.x) * (j == 0 ? 1.0 - frac.y : frac.y);
-      if (w <= 0.0 || !historyConsistent(q, expectedDepth, normal, motion.z, depthTolerance, normalCosTolerance)) continue;
+      if (w <= 0.0 || !historyConsistent(q, expectedDepth, normal, instance, depthTolerance, normalCosTolerance)) continue;
       t.pixel[t.count] = q;
       t.weight[t.count] = w;
       sum += w;
@@ -67,7 +68,7 @@ ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, vec4 
     for (int j = -1; j <= 1; ++j) {
       for (int i = -1; i <= 1; ++i) {
         ivec2 q = centre + ivec2(i, j);
-        if (!historyConsistent(q, expectedDepth, normal, motion.z, depthTolerance, normalCosTolerance)) continue;
+        if (!historyConsistent(q, expectedDepth, normal, instance, depthTolerance, normalCosTolerance)) continue;
         t.pixel[t.count] = q;
         t.weight[t.count] = 1.0;
         sum += 1.0;

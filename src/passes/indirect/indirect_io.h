@@ -45,6 +45,7 @@ struct PathTracingConstants {
   uint directMisSource;   // indirect: the direct pass's candidate source (kSource*) when it is combined with
                           // BRDF-sampled 1-reflection paths by MIS (DirectLightingConstants::bsdfMis); else kInvalidLight
   float directMisBoost;   // indirect: DirectLightingConstants::misLightBoost (the same weights on both sides)
+  uint giOutputSlice;     // ReSTIR GI initial sampling (gi_initial.rgen): the reservoir slice it writes
 };
 
 RT_END_NAMESPACE

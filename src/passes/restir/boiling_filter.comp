@@ -33,6 +33,6 @@ void main() {
   }
   float meanWeight = sCount[0] > 0u ? sWeight[0] / float(sCount[0]) : 0.0;
   if (inside && weight > meanWeight * boilingFilterMultiplier(pc.boilingFilterStrength)) {
-    storeReservoir(pc.outputSlice, pixel, loadReservoir(kSliceInitial, pixel));
+    storeReservoir(pc.outputSlice, pixel, loadReservoir(pc.initialSlice, pixel));
   }
 }

@@ -52,13 +52,14 @@ const uint32_t kAlphaMask[] =
 DirectLightingPass::DirectLightingPass(const render::PassResources& resources) : m_resources(resources) {
   const vk::Context& ctx = resources.ctx;
   const vk::MemoryScope memory(ctx, vk::MemoryCategory::Reservoirs);
-  const VkDeviceSize pixels = VkDeviceSize(resources.width()) * resources.height();
-  m_reservoirs = vk::Buffer(ctx, pixels * shared::kReservoirSlices * sizeof(shared::PackedReservoir),
-                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                            vk::MemoryUsage::DeviceLocal, "reservoirs");
   const VkImageUsageFlags usage =
       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  m_debug = vk::Image(ctx, resources.width(), resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct debug");
+  const bool debug = resources.aovs.directDebug;
+  {
+    const vk::MemoryScope aov(ctx, vk::MemoryCategory::FrameImages);
+    m_debug = vk::Image(ctx, debug ? resources.width() : 1, debug ? resources.height() : 1,
+                        VK_FORMAT_R32G32B32A32_SFLOAT, usage, "direct debug");
+  }
   // GENERAL and black from the start: with --direct preview this pass never records, and the
   // shadowed / reservoir AOVs read the image as it is.
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
@@ -78,14 +79,13 @@ DirectLightingPass::DirectLightingPass(const render::PassResources& resources) :
                                 {shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
                             },
                             0, "direct lighting");
-  m_set.writeBuffer(shared::kLightBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_reservoirs.handle());
   m_set.writeStorageImage(shared::kLightBindingLighting, resources.images.lighting().view());
   m_set.writeStorageImage(shared::kLightBindingDebug, m_debug.view());
   m_set.writeStorageImage(shared::kLightBindingDirect, resources.images.direct().view());
-  // Light tiles: sized for the defaults; a larger request at record time is an error.
-  m_tileCapacity = 128 * 1024;
-  m_tiles = vk::Buffer(ctx, VkDeviceSize(m_tileCapacity) * sizeof(shared::PresampledLight),
-                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "light tiles");
+  // Light tiles: one placeholder entry until a frame presamples (most scenes have too few lights
+  // for it: DirectLightingSettings::useLightTiles), then sized for the defaults.
+  m_tiles = vk::Buffer(ctx, sizeof(shared::PresampledLight), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                       vk::MemoryUsage::DeviceLocal, "light tiles");
   m_set.writeBuffer(shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_tiles.handle());
 
   const std::vector<VkDescriptorSetLayout> layouts = resources.setLayouts(m_set.layout());
@@ -148,6 +148,20 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
   return c;
 }
 
+void DirectLightingPass::ensureSlices(uint32_t slices) {
+  if (slices <= m_slices) return;
+  // The previous frame has finished (the Renderer waits for each), so the old buffer is idle.
+  const vk::MemoryScope memory(m_resources.ctx, vk::MemoryCategory::Reservoirs);
+  const VkDeviceSize pixels = VkDeviceSize(m_resources.width()) * m_resources.height();
+  m_reservoirs = vk::Buffer(m_resources.ctx, pixels * slices * sizeof(shared::PackedReservoir),
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            vk::MemoryUsage::DeviceLocal, "reservoirs");
+  m_set.writeBuffer(shared::kLightBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_reservoirs.handle());
+  m_slices = slices;
+  m_historyValid = false;
+  m_historySlice = ReservoirSlicePlan::kNone;
+}
+
 void DirectLightingPass::barrier(VkCommandBuffer cmd) const {
   const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   vk::memoryBarrier(cmd, stages, VK_ACCESS_SHADER_WRITE_BIT, stages | VK_PIPELINE_STAGE_TRANSFER_BIT,
@@ -161,12 +175,36 @@ void DirectLightingPass::record(render::FrameContext& frame) {
   const uint32_t w = m_resources.width(), h = m_resources.height();
   const uint32_t groupsX = (w + shared::kComputeGroupSize - 1) / shared::kComputeGroupSize;
   const uint32_t groupsY = (h + shared::kComputeGroupSize - 1) / shared::kComputeGroupSize;
-  const std::vector<VkDescriptorSet> sets = m_resources.sets(m_set.set());
   shared::DirectLightingConstants c = constants(frame.frameIndex, settings, frame.directMis);
+  const bool temporal = settings.temporal();
+  const bool boiling = temporal && c.boilingFilterStrength > 0.0f;
+  // Shade reads the initial reservoirs only for the debug AOV (an occluded initial pick).
+  const bool debugInitial = c.visibilityReuse != 0u && m_resources.aovs.directDebug;
+  const uint32_t iterations = settings.spatial() ? std::max(1u, settings.spatialIterations) : 0u;
+  const uint32_t history = m_historyValid ? m_historySlice : ReservoirSlicePlan::kNone;
+  ReservoirSlicePlan plan = planReservoirSlices(history, temporal, boiling || debugInitial, iterations,
+                                                settings.spatialFeedback);
+  if (plan.slices > m_slices) {
+    ensureSlices(plan.slices);  // drops the history: plan again without it
+    plan = planReservoirSlices(ReservoirSlicePlan::kNone, temporal, boiling || debugInitial, iterations,
+                               settings.spatialFeedback);
+  }
+  c.initialSlice = plan.initial;
   const bool traceReuse = c.biasMode == shared::kBiasUnbiased && c.visibilityReuse != 0u;
 
   // Presampling pays off only when several candidates are drawn per pixel.
-  if (settings.useLightTiles(c.lightCount) && c.candidates > 1 && c.lightCount > 0) {
+  const bool presample = settings.useLightTiles(c.lightCount) && c.candidates > 1 && c.lightCount > 0;
+  if (presample && m_tileCapacity == 0) {
+    // Sized for the defaults; a larger request is an error. Before the set is bound this frame.
+    const vk::MemoryScope memory(m_resources.ctx, vk::MemoryCategory::Reservoirs);
+    m_tileCapacity = 128 * 1024;
+    m_tiles = vk::Buffer(m_resources.ctx, VkDeviceSize(m_tileCapacity) * sizeof(shared::PresampledLight),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "light tiles");
+    m_set.writeBuffer(shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_tiles.handle());
+  }
+  // After ensureSlices and the tiles: the set may have been rewritten.
+  const std::vector<VkDescriptorSet> sets = m_resources.sets(m_set.set());
+  if (presample) {
     const uint32_t entries = std::max(1u, settings.lightTileCount) * std::max(1u, settings.lightTileSize);
     if (entries > m_tileCapacity) {
       throw Error(fmt::format("--light-tiles: {} x {} entries exceed the {} allocated", settings.lightTileCount,
@@ -180,46 +218,43 @@ void DirectLightingPass::record(render::FrameContext& frame) {
     barrier(cmd);
   }
 
+
   {
     const auto scope = timer.scope(cmd, "initial");
     c.passSeed = shared::kSeedInitial;
-    c.outputSlice = shared::kSliceInitial;
+    c.outputSlice = plan.initial;
     m_initial->trace(cmd, sets, &c, sizeof(c), w, h);
     barrier(cmd);
   }
-  uint32_t slice = shared::kSliceInitial;
 
-  const bool temporal = settings.temporal();
-  uint32_t nextHistory = slice;
   if (temporal) {
     const auto scope = timer.scope(cmd, "temporal");
     c.passSeed = shared::kSeedTemporal;
-    c.inputSlice = slice;
-    c.historySlice = m_historySlice;
+    c.inputSlice = plan.initial;
+    c.historySlice = m_historyValid ? m_historySlice : 0u;
     c.historyValid = m_historyValid && m_resources.gbuffer.hasPrevious() ? 1u : 0u;
-    c.outputSlice = m_parity ? shared::kSliceTemporal1 : shared::kSliceTemporal0;
+    c.outputSlice = plan.temporal;
     if (traceReuse) {
       m_temporalVisibility->trace(cmd, sets, &c, sizeof(c), w, h);
     } else {
       m_temporal->dispatch(cmd, sets, &c, sizeof(c), groupsX, groupsY);
     }
     barrier(cmd);
-    if (c.boilingFilterStrength > 0.0f) {
+    if (boiling) {
       c.inputSlice = c.outputSlice;
       const uint32_t boilX = (w + shared::kBoilingFilterGroupSize - 1) / shared::kBoilingFilterGroupSize;
       const uint32_t boilY = (h + shared::kBoilingFilterGroupSize - 1) / shared::kBoilingFilterGroupSize;
       m_boilingFilter->dispatch(cmd, sets, &c, sizeof(c), boilX, boilY);
       barrier(cmd);
     }
-    slice = c.outputSlice;
-    nextHistory = slice;
   }
-  if (settings.spatial()) {
+  if (plan.spatialIterations > 0) {
     const auto scope = timer.scope(cmd, "spatial");
-    for (uint32_t i = 0; i < std::max(1u, settings.spatialIterations); ++i) {
+    uint32_t slice = temporal ? plan.temporal : plan.initial;
+    for (uint32_t i = 0; i < plan.spatialIterations; ++i) {
       c.passSeed = shared::kSeedSpatial0 + i;
       c.inputSlice = slice;
-      c.outputSlice = (i % 2) ? shared::kSliceSpatial1 : shared::kSliceSpatial0;
+      c.outputSlice = plan.spatial[i];
       if (traceReuse) {
         m_spatialVisibility->trace(cmd, sets, &c, sizeof(c), w, h);
       } else {
@@ -228,19 +263,17 @@ void DirectLightingPass::record(render::FrameContext& frame) {
       barrier(cmd);
       slice = c.outputSlice;
     }
-    if (settings.spatialFeedback) nextHistory = slice;
   }
 
   {
     const auto scope = timer.scope(cmd, "shade");
     c.passSeed = shared::kSeedShade;
-    c.inputSlice = slice;
+    c.inputSlice = plan.shade;
     m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
   }
 
   m_historyValid = temporal;
-  m_historySlice = nextHistory;
-  m_parity ^= 1u;
+  m_historySlice = plan.nextHistory;
 }
 
 }  // namespace restir::passes

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "passes/restir/direct_lighting_settings.h"
+#include "passes/restir/reservoir_slices.h"
 #include "passes/restir/restir_io.h"
 #include "render/pass.h"
 
@@ -30,6 +31,9 @@ class DirectLightingPass : public render::Pass {
   void resetHistory() override { m_historyValid = false; }
 
   const vk::Image& debugImage() const { return m_debug; }  // see kLightBindingDebug
+  // Reservoir slices the buffer holds now (each 20 bytes x pixels; grown on the first frame that
+  // needs more: planReservoirSlices).
+  uint32_t reservoirSlices() const { return m_slices; }
   // The push constants these settings give on frame 0 (tests read the source distribution).
   shared::DirectLightingConstants constantsFor(const DirectLightingSettings& s, const render::DirectMis& mis) const {
     return constants(0, s, mis);
@@ -39,6 +43,8 @@ class DirectLightingPass : public render::Pass {
   shared::DirectLightingConstants constants(uint32_t frameIndex, const DirectLightingSettings& s,
                                             const render::DirectMis& mis) const;
   void barrier(VkCommandBuffer cmd) const;
+  // Makes the reservoir buffer hold `slices` slices (dropping the history when it grows).
+  void ensureSlices(uint32_t slices);
 
   render::PassResources m_resources;
   vk::Buffer m_reservoirs;
@@ -49,8 +55,8 @@ class DirectLightingPass : public render::Pass {
   vk::Buffer m_tiles;
   uint32_t m_tileCapacity = 0;  // entries m_tiles holds
   bool m_historyValid = false;
-  uint32_t m_historySlice = shared::kSliceTemporal0;
-  uint32_t m_parity = 0;
+  uint32_t m_historySlice = ReservoirSlicePlan::kNone;
+  uint32_t m_slices = 0;
 };
 
 }  // namespace restir::passes

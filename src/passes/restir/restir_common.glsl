@@ -16,9 +16,9 @@
 #include "passes/restir/restir_io.h"
 
 layout(set = kSetPass, binding = kLightBindingReservoirs, scalar) buffer ReservoirBuffer { PackedReservoir r[]; } uReservoirs;
-layout(set = kSetPass, binding = kLightBindingLighting, rgba32f) uniform writeonly image2D uLighting;
+layout(set = kSetPass, binding = kLightBindingLighting, rgba16f) uniform writeonly image2D uLighting;
 layout(set = kSetPass, binding = kLightBindingDebug, rgba32f) uniform writeonly image2D uDebug;
-layout(set = kSetPass, binding = kLightBindingDirect, rgba32f) uniform writeonly image2D uDirect;
+layout(set = kSetPass, binding = kLightBindingDirect, rgba16f) uniform writeonly image2D uDirect;
 layout(set = kSetPass, binding = kLightBindingTiles, scalar) buffer TileBuffer { PresampledLight entries[]; } uTiles;
 
 layout(push_constant, scalar) uniform PushBlock { DirectLightingConstants pc; };
@@ -35,28 +35,22 @@ struct GSurface {
 
 bool surfaceValid(GSurface s) { return s.depth > 0.0; }
 
-GSurface makeSurface(vec4 pos, vec4 nrm, vec4 geo, vec4 alb, vec3 cameraPos) {
+GSurface makeSurface(GBufferSurface g, vec3 cameraPos) {
   GSurface s;
-  s.position = pos.xyz;
-  s.depth = pos.w;
-  s.geoNormal = geo.xyz;
-  s.viewDir = normalize(cameraPos - pos.xyz);
-  s.shading.normal = nrm.xyz;
-  s.shading.roughness = nrm.w;
-  s.shading.metalness = geo.w;
-  s.shading.baseColor = alb.xyz;
+  s.position = g.position;
+  s.depth = g.depth;
+  s.geoNormal = g.geoNormal;
+  s.viewDir = normalize(cameraPos - g.position);
+  s.shading.normal = g.normal;
+  s.shading.roughness = g.roughness;
+  s.shading.metalness = g.metalness;
+  s.shading.baseColor = g.baseColor;
   return s;
 }
 
-GSurface loadSurface(ivec2 p) {
-  return makeSurface(imageLoad(uPosition, p), imageLoad(uNormal, p), imageLoad(uGeoNormal, p), imageLoad(uAlbedo, p),
-                     uFrame.camera.position);
-}
+GSurface loadSurface(ivec2 p) { return makeSurface(gbufferSurface(p), uFrame.camera.position); }
 
-GSurface loadPrevSurface(ivec2 p) {
-  return makeSurface(imageLoad(uPrevPosition, p), imageLoad(uPrevNormal, p), imageLoad(uPrevGeoNormal, p),
-                     imageLoad(uPrevAlbedo, p), uFrame.prevCamera.position);
-}
+GSurface loadPrevSurface(ivec2 p) { return makeSurface(gbufferPrevSurface(p), uFrame.prevGBufferCamera.position); }
 
 // The reuse heuristic: a neighbour's surface is "the same kind of surface" when its depth is
 // within depthThreshold (relative) of `expectedDepth` and its normal within the angle.

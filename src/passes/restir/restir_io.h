@@ -8,10 +8,11 @@
 RT_BEGIN_NAMESPACE
 
 // Set kSetPass (the scene, G-buffer and lights are in the shared sets, shared/bindings.h).
-RT_CONST uint kLightBindingReservoirs = 0u;  // PackedReservoir[kReservoirSlices * pixelCount]
-RT_CONST uint kLightBindingLighting = 1u;    // rgba32f image: the frame's reflected radiance (render::FrameImages); shade writes the direct part
+RT_CONST uint kLightBindingReservoirs = 0u;  // PackedReservoir[slices * pixelCount] (DirectLightingPass plans the slices)
+RT_CONST uint kLightBindingLighting = 1u;    // rgba16f image: the frame's reflected radiance (render::FrameImages); shade writes the direct part
 RT_CONST uint kLightBindingDebug = 2u;       // rgba32f image: x 1 if the chosen light is shadowed, y reservoir M, z reservoir W, w 1 if the reservoir is valid
-RT_CONST uint kLightBindingDirect = 3u;      // rgba32f image: rgb direct lighting of this frame (no emission, not accumulated)
+                                             // (1 x 1 unless its AOVs were asked for: render::AovImages)
+RT_CONST uint kLightBindingDirect = 3u;      // rgba16f image: rgb direct lighting of this frame (no emission, not accumulated; 1 x 1 unless asked for)
 RT_CONST uint kLightBindingTiles = 4u;       // PresampledLight[lightTileCount * lightTileSize]
 
 // Light presampling (Wyman and Panteleev 2021, "Rearchitecting Spatiotemporal Resampling for
@@ -31,13 +32,6 @@ struct PresampledLight {
 RT_CONST uint kPresampleGroupSize = 256u;
 RT_CONST uint kLightTileBlock = 8u;  // pixels x pixels sharing one tile in a frame
 
-// Reservoir buffer slices (each pixelCount long).
-RT_CONST uint kSliceInitial = 0u;   // initial RIS output
-RT_CONST uint kSliceTemporal0 = 1u; // temporal output / history, ping-pong with kSliceTemporal1
-RT_CONST uint kSliceTemporal1 = 2u;
-RT_CONST uint kSliceSpatial0 = 3u;  // spatial iterations ping-pong
-RT_CONST uint kSliceSpatial1 = 4u;
-RT_CONST uint kReservoirSlices = 5u;
 
 // Candidate source distribution.
 RT_CONST uint kSourceUniform = 0u;
@@ -94,6 +88,7 @@ struct DirectLightingConstants {
   uint temporalMis;         // temporal, biased mode: kTemporalMis*
   float neighborConfidence; // spatial: factor (0, 1] on each neighbour's confidence c_i in the MIS weights
                             // where the canonical reservoir has temporal history (M > candidates)
+  uint initialSlice;        // the slice initial sampling wrote this frame (boiling filter, shade's debug AOV)
 };
 
 RT_END_NAMESPACE

@@ -71,7 +71,7 @@ void temporalReuse(ivec2 pixel) {
   GSurface ps;
   if (pc.historyValid != 0u) {
     // This frame's sample position plus its motion: where the surface point was last frame.
-    vec2 prevPos = vec2(pixel) + 0.5 + uFrame.jitter + imageLoad(uMotion, pixel).xy;
+    vec2 prevPos = gbufferSamplePos(pixel) + gbufferMotion(pixel);
     ivec2 pp = ivec2(floor(prevPos));
     if (inScreen(pp)) {
       ps = loadPrevSurface(pp);

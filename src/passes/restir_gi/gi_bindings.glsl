@@ -9,9 +9,9 @@
 #include "passes/restir_gi/restir_gi_io.h"
 
 layout(set = kSetPass, binding = kGiBindingReservoirs, scalar) buffer GiReservoirBuffer { PackedGiReservoir r[]; } uGiReservoirs;
-layout(set = kSetPass, binding = kGiBindingLighting, rgba32f) uniform image2D uGiLighting;
-layout(set = kSetPass, binding = kGiBindingIndirect, rgba32f) uniform writeonly image2D uGiIndirect;
-layout(set = kSetPass, binding = kGiBindingDirect, rgba32f) uniform image2D uGiDirect;
+layout(set = kSetPass, binding = kGiBindingLighting, rgba16f) uniform image2D uGiLighting;
+layout(set = kSetPass, binding = kGiBindingIndirect, rgba16f) uniform writeonly image2D uGiIndirect;
+layout(set = kSetPass, binding = kGiBindingDirect, rgba16f) uniform image2D uGiDirect;
 layout(set = kSetPass, binding = kGiBindingDebug, rgba32f) uniform writeonly image2D uGiDebug;
 
 uint giPixelIndex(ivec2 p) { return uint(p.y) * uint(uFrame.resolution.x) + uint(p.x); }
@@ -23,7 +23,7 @@ GiReservoir loadGiReservoir(uint slice, ivec2 p) {
 
 // The confidence alone (spatial reuse sums the neighbours' before it streams them).
 float loadGiReservoirM(uint slice, ivec2 p) {
-  float m = uGiReservoirs.r[slice * giPixelCount() + giPixelIndex(p)].M;
+  float m = unpackHalf2x16(uGiReservoirs.r[slice * giPixelCount() + giPixelIndex(p)].radianceBM >> 16u).x;
   return isFiniteFloat(m) && m > 0.0 ? m : 0.0;
 }
 

@@ -23,28 +23,22 @@ struct GiSurface {
   float depth;  // linear depth along its frame's camera (0 = no surface)
 };
 
-GiSurface makeGiSurface(vec4 pos, vec4 nrm, vec4 geo, vec4 alb, vec3 cameraPos) {
+GiSurface makeGiSurface(GBufferSurface g, vec3 cameraPos) {
   GiSurface s;
-  s.r.position = pos.xyz;
-  s.depth = pos.w;
-  s.r.geoNormal = geo.xyz;
-  s.r.viewDir = normalize(cameraPos - pos.xyz);
-  s.r.shading.normal = nrm.xyz;
-  s.r.shading.roughness = nrm.w;
-  s.r.shading.metalness = geo.w;
-  s.r.shading.baseColor = alb.xyz;
+  s.r.position = g.position;
+  s.depth = g.depth;
+  s.r.geoNormal = g.geoNormal;
+  s.r.viewDir = normalize(cameraPos - g.position);
+  s.r.shading.normal = g.normal;
+  s.r.shading.roughness = g.roughness;
+  s.r.shading.metalness = g.metalness;
+  s.r.shading.baseColor = g.baseColor;
   return s;
 }
 
-GiSurface loadGiSurface(ivec2 p) {
-  return makeGiSurface(imageLoad(uPosition, p), imageLoad(uNormal, p), imageLoad(uGeoNormal, p), imageLoad(uAlbedo, p),
-                       uFrame.camera.position);
-}
+GiSurface loadGiSurface(ivec2 p) { return makeGiSurface(gbufferSurface(p), uFrame.camera.position); }
 
-GiSurface loadPrevGiSurface(ivec2 p) {
-  return makeGiSurface(imageLoad(uPrevPosition, p), imageLoad(uPrevNormal, p), imageLoad(uPrevGeoNormal, p),
-                       imageLoad(uPrevAlbedo, p), uFrame.prevCamera.position);
-}
+GiSurface loadPrevGiSurface(ivec2 p) { return makeGiSurface(gbufferPrevSurface(p), uFrame.prevGBufferCamera.position); }
 
 bool giSurfaceValid(GiSurface s) { return s.depth > 0.0; }
 

@@ -10,17 +10,16 @@ RT_BEGIN_NAMESPACE
 
 // Set kSetPass.
 RT_CONST uint kGiBindingReservoirs = 0u;  // PackedGiReservoir[kGiReservoirSlices * pixelCount]
-RT_CONST uint kGiBindingLighting = 1u;    // rgba32f: the frame's lighting image (+= the 1-reflection MIS half, += indirect)
-RT_CONST uint kGiBindingIndirect = 2u;    // rgba32f: AOV "indirect" (paths of 2+ reflections of this frame)
-RT_CONST uint kGiBindingDirect = 3u;      // rgba32f: AOV "direct" (+= the BRDF-sampled 1-reflection paths)
+RT_CONST uint kGiBindingLighting = 1u;    // rgba16f: the frame's lighting image (+= the 1-reflection MIS half, += indirect)
+RT_CONST uint kGiBindingIndirect = 2u;    // rgba16f: AOV "indirect" (paths of 2+ reflections of this frame)
+RT_CONST uint kGiBindingDirect = 3u;      // rgba16f: AOV "direct" (+= the BRDF-sampled 1-reflection paths)
 RT_CONST uint kGiBindingDebug = 4u;       // rgba32f: x final M, y final W, z |x_s - x_r| of the final sample, w 1 if valid
 
-// Reservoir slices (each pixelCount long).
-RT_CONST uint kGiSliceInitial = 0u;    // gi-initial's one-candidate reservoirs
-RT_CONST uint kGiSliceTemporal0 = 1u;  // temporal output, next frame's history; ping-pong with kGiSliceTemporal1
-RT_CONST uint kGiSliceTemporal1 = 2u;
-RT_CONST uint kGiSliceSpatial = 3u;    // spatial output
-RT_CONST uint kGiReservoirSlices = 4u;
+// Reservoir slices (each pixelCount long): two, by frame parity p. gi-initial writes slice p;
+// temporal reuse reads it at its own pixel only (and last frame's history, slice 1 - p, at the
+// reprojected pixel), so it writes its output over it: slice p is next frame's history. Spatial
+// reuse reads slice p at neighbours and writes slice 1 - p, whose history is read by then.
+RT_CONST uint kGiReservoirSlices = 2u;
 
 // Random-stream names of the reuse stages (rngInit's `pass` argument, hashed with --seed;
 // distinct from shared/rng.h's kSeed* so no two stages of a frame share a stream). Initial

@@ -47,10 +47,16 @@ bool RestirGiPass::enabled(const render::RendererSettings& settings) const {
 void RestirGiPass::allocate(VkCommandBuffer cmd) {
   const vk::Context& ctx = m_resources.ctx;
   const VkDeviceSize pixels = VkDeviceSize(m_resources.width()) * m_resources.height();
-  m_reservoirs = vk::Buffer(ctx, pixels * shared::kGiReservoirSlices * sizeof(shared::PackedGiReservoir),
-                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "gi reservoirs");
-  m_debug = vk::Image(ctx, m_resources.width(), m_resources.height(), VK_FORMAT_R32G32B32A32_SFLOAT,
-                      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "gi debug");
+  {
+    const vk::MemoryScope memory(ctx, vk::MemoryCategory::Reservoirs);
+    m_reservoirs = vk::Buffer(ctx, pixels * shared::kGiReservoirSlices * sizeof(shared::PackedGiReservoir),
+                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "gi reservoirs");
+  }
+  const vk::MemoryScope memory(ctx, vk::MemoryCategory::FrameImages);
+  const bool debug = m_resources.aovs.giDebug;  // else a 1 x 1 placeholder (render::AovImages)
+  m_debug = vk::Image(ctx, debug ? m_resources.width() : 1, debug ? m_resources.height() : 1,
+                      VK_FORMAT_R32G32B32A32_SFLOAT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                      "gi debug");
   vk::transitionImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
 
   const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR;
@@ -131,21 +137,22 @@ void RestirGiPass::record(render::FrameContext& frame) {
     p.seed = settings.seed;
     p.directMisSource = frame.directMis.enabled ? frame.directMis.source : shared::kInvalidLight;
     p.directMisBoost = frame.directMis.lightBoost;
+    p.giOutputSlice = m_parity;
     m_initial->trace(cmd, m_resources.sets(m_set.set()), &p, sizeof(p), w, h);
     barrier();
   }
 
   shared::RestirGiConstants c = constants(settings, frame.frameIndex);
-  uint32_t slice = shared::kGiSliceInitial;
+  uint32_t slice = m_parity;  // restir_gi_io.h: the two slices by parity
   const bool temporal = settings.restirGi.temporal();
   if (frame.historyCut) m_historyValid = false;
   if (temporal) {
     const auto scope = frame.timer.scope(cmd, "gi-temporal");
     c.passSeed = shared::pcgHash(settings.seed + shared::kSeedGiTemporal);
     c.inputSlice = slice;
-    c.historySlice = m_parity ? shared::kGiSliceTemporal0 : shared::kGiSliceTemporal1;
+    c.historySlice = 1u - m_parity;
     c.historyValid = m_historyValid && m_resources.gbuffer.hasPrevious() ? 1u : 0u;
-    c.outputSlice = m_parity ? shared::kGiSliceTemporal1 : shared::kGiSliceTemporal0;
+    c.outputSlice = m_parity;  // in place: each pixel reads its own initial reservoir before it writes
     m_temporal->trace(cmd, sets, &c, sizeof(c), w, h);
     barrier();
     slice = c.outputSlice;
@@ -154,7 +161,7 @@ void RestirGiPass::record(render::FrameContext& frame) {
     const auto scope = frame.timer.scope(cmd, "gi-spatial");
     c.passSeed = shared::pcgHash(settings.seed + shared::kSeedGiSpatial);
     c.inputSlice = slice;
-    c.outputSlice = shared::kGiSliceSpatial;
+    c.outputSlice = 1u - m_parity;  // last frame's history, read by now
     m_spatial->trace(cmd, sets, &c, sizeof(c), w, h);
     barrier();
     slice = c.outputSlice;
