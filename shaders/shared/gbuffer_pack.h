@@ -44,7 +44,7 @@ RT_CONST uint kGBufferMaxMaterials = 0xFFFFu;    // materials a scene may have (
 RT_CONST float kGBufferHalfMax = 65504.0f;       // largest finite half: emission is clamped to it
 
 // ---- Unit vectors: octahedral (Cigolle et al. 2014, JCGT 3(2), Listing 1), snorm16 x 2 ------------
-// Largest angular error of the round trip: about 3e-5 rad (tested).
+// Largest angular error of the round trip: below 1e-4 rad (6.4e-5 measured; tested).
 RT_FN vec2 gbufferOctWrap(vec2 v) {
   return (vec2(1.0f) - abs(vec2(v.y, v.x))) * vec2(v.x >= 0.0f ? 1.0f : -1.0f, v.y >= 0.0f ? 1.0f : -1.0f);
 }

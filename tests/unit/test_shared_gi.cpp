@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -114,10 +115,11 @@ TEST(SharedGi, ShiftValidityIsSymmetricAndRejectsShortGrazingAndBackFacingReconn
   EXPECT_GT(invalid, 100);
 }
 
-TEST(SharedGi, StorageFormIs48BytesAndUnpackDropsNonFiniteReservoirs) {
-  static_assert(sizeof(PackedGiReservoir) == 48);
-  static_assert(offsetof(PackedGiReservoir, targetPdf) == 12 && offsetof(PackedGiReservoir, M) == 28 &&
-                offsetof(PackedGiReservoir, W) == 44);
+// The 32-byte storage form keeps a sample that gi_initial.rgen rounded to it (giQuantizeNormal,
+// giQuantizeRadiance) bit for bit, and rejects non-finite or negative values on the way back.
+TEST(SharedGi, StorageFormIs32BytesAndUnpackDropsNonFiniteReservoirs) {
+  static_assert(sizeof(PackedGiReservoir) == 32);
+  static_assert(offsetof(PackedGiReservoir, targetPdf) == 12 && offsetof(PackedGiReservoir, W) == 28);
   GiReservoir r = giInitialReservoir(vec3(1, 2, 3), vec3(0, 1, 0), vec3(0.5f, 1.0f, 2.0f), 0.25f, 2.0f);
   EXPECT_FLOAT_EQ(r.W, 0.5f);
   EXPECT_FLOAT_EQ(r.wSum, 0.125f);
@@ -129,10 +131,29 @@ TEST(SharedGi, StorageFormIs48BytesAndUnpackDropsNonFiniteReservoirs) {
   EXPECT_EQ(back.targetPdf, r.targetPdf);
   EXPECT_EQ(back.M, r.M);
   EXPECT_EQ(back.W, r.W);
+  // A rounded sample: an oblique normal, radiance of any magnitude, a fractional confidence.
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 1000; ++i) {
+    GiReservoir q = r;
+    q.normal = giQuantizeNormal(normalize(vec3(u(gen), u(gen), u(gen) + 1e-3f)));
+    q.radiance = giQuantizeRadiance(vec3(std::ldexp(u(gen) + 1.0f, int(gen() % 40) - 20), 0.1f * (u(gen) + 1.0f), 3e5f));
+    q.M = float(gen() % 2048u) * 0.5f;
+    const GiReservoir b = giReservoirUnpack(giReservoirPack(q));
+    ASSERT_EQ(b.normal, q.normal) << i;
+    ASSERT_EQ(b.radiance, q.radiance) << i;
+    ASSERT_EQ(b.M, q.M) << i;
+    ASSERT_EQ(q.radiance.z, 65504.0f) << "radiance beyond the half range is clamped, not infinite";
+    ASSERT_LE(std::abs(length(q.normal) - 1.0f), 1e-6f);
+  }
+  GiReservoir nan = r;
+  nan.radiance.y = std::nanf("");
+  EXPECT_FALSE(giReservoirHasSample(giReservoirUnpack(giReservoirPack(nan))));
+  EXPECT_EQ(giReservoirUnpack(giReservoirPack(nan)).M, 0.0f);
+  GiReservoir inf = r;
+  inf.radiance.x = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(giReservoirHasSample(giReservoirUnpack(giReservoirPack(inf)))) << "an infinity is rejected, not clamped";
   PackedGiReservoir bad = giReservoirPack(r);
-  bad.radiance.y = std::nanf("");
-  EXPECT_FALSE(giReservoirHasSample(giReservoirUnpack(bad)));
-  EXPECT_EQ(giReservoirUnpack(bad).M, 0.0f);
   bad = giReservoirPack(r);
   bad.W = -1.0f;
   EXPECT_FALSE(giReservoirValid(giReservoirUnpack(bad)));

@@ -122,14 +122,23 @@ TEST(SharedLayout, EnvironmentMapInfoIs32Bytes) {
   RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, rotationSin, 28);
 }
 
-TEST(SharedLayout, PackedReservoirIs24Bytes) {
-  RESTIR_EXPECT_SIZE(PackedReservoir, 24);
+TEST(SharedLayout, PackedReservoirIs20Bytes) {
+  RESTIR_EXPECT_SIZE(PackedReservoir, 20);
   RESTIR_EXPECT_OFFSET(PackedReservoir, lightIndex, 0);
   RESTIR_EXPECT_OFFSET(PackedReservoir, uv, 4);
   RESTIR_EXPECT_OFFSET(PackedReservoir, targetPdf, 8);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, wSum, 12);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, M, 16);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, W, 20);
+  RESTIR_EXPECT_OFFSET(PackedReservoir, M, 12);
+  RESTIR_EXPECT_OFFSET(PackedReservoir, W, 16);
+}
+
+TEST(SharedLayout, PackedGiReservoirIs32Bytes) {
+  RESTIR_EXPECT_SIZE(PackedGiReservoir, 32);
+  RESTIR_EXPECT_OFFSET(PackedGiReservoir, position, 0);
+  RESTIR_EXPECT_OFFSET(PackedGiReservoir, targetPdf, 12);
+  RESTIR_EXPECT_OFFSET(PackedGiReservoir, normal, 16);
+  RESTIR_EXPECT_OFFSET(PackedGiReservoir, radianceRG, 20);
+  RESTIR_EXPECT_OFFSET(PackedGiReservoir, radianceBM, 24);
+  RESTIR_EXPECT_OFFSET(PackedGiReservoir, W, 28);
 }
 
 TEST(SharedLayout, CameraDataIs64Bytes) {
@@ -144,17 +153,20 @@ TEST(SharedLayout, CameraDataIs64Bytes) {
   RESTIR_EXPECT_OFFSET(CameraData, orthoHalfHeight, 60);
 }
 
-TEST(SharedLayout, FrameConstantsIs160Bytes) {
+TEST(SharedLayout, FrameConstantsIs240Bytes) {
   // By hand: 2 x CameraData (64) = 128; vec2 resolution 8 -> 136; vec2 jitter 8 -> 144;
   // frameIndex 4 -> 148; vec3 environmentBackground 12 -> 160 (scalar layout: the uniform block is
-  // declared scalar, so the vec3 need not start at a multiple of 16).
-  RESTIR_EXPECT_SIZE(FrameConstants, 160);
+  // declared scalar, so the vec3 need not start at a multiple of 16); CameraData
+  // prevGBufferCamera 64 -> 224; vec2 prevGBufferJitter 8 -> 232; vec2 pad 8 -> 240.
+  RESTIR_EXPECT_SIZE(FrameConstants, 240);
   RESTIR_EXPECT_OFFSET(FrameConstants, camera, 0);
   RESTIR_EXPECT_OFFSET(FrameConstants, prevCamera, 64);
   RESTIR_EXPECT_OFFSET(FrameConstants, resolution, 128);
   RESTIR_EXPECT_OFFSET(FrameConstants, jitter, 136);
   RESTIR_EXPECT_OFFSET(FrameConstants, frameIndex, 144);
   RESTIR_EXPECT_OFFSET(FrameConstants, environmentBackground, 148);
+  RESTIR_EXPECT_OFFSET(FrameConstants, prevGBufferCamera, 160);
+  RESTIR_EXPECT_OFFSET(FrameConstants, prevGBufferJitter, 224);
 }
 
 TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
@@ -177,8 +189,8 @@ TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
   EXPECT_LE(sizeof(T), size_t(kMaxPushConstantBytes)) << #T
 
 TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
-  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, neighborConfidence, 27);
-  RESTIR_EXPECT_PUSH_CONSTANTS(PathTracingConstants, directMisBoost, 14);
+  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, initialSlice, 28);
+  RESTIR_EXPECT_PUSH_CONSTANTS(PathTracingConstants, giOutputSlice, 15);
   RESTIR_EXPECT_PUSH_CONSTANTS(CompositeConstants, pad1, 8);
   RESTIR_EXPECT_PUSH_CONSTANTS(BilateralConstants, pad2, 8);
   RESTIR_EXPECT_PUSH_CONSTANTS(SvgfConstants, spatialHistory, 12);
@@ -200,7 +212,7 @@ TEST(SharedLayout, DescriptorSetsAreNumberedInOneOrder) {
   static_assert(kSceneBindingTextures > kSceneBindingEnvironmentMap &&
                 kSceneBindingTextures > kSceneBindingEnvironmentAlias &&
                 kSceneBindingTextures > kSceneBindingEnvironmentInfo);
-  static_assert(kGBufferBindingColor == kGBufferBindingPosition + kGBufferTargetCount - 1u);
+  static_assert(kGBufferBindingColor == kGBufferBindingSurface + kGBufferTargetCount - 1u);
   EXPECT_EQ(kSetPass + 1u, kSetCount);
 }
 

@@ -274,9 +274,11 @@ TEST(SharedReservoir, Unorm16RoundTripsEveryCodeAndQuantizeIsIdempotent) {
   }
 }
 
-TEST(SharedReservoir, PackUnpackPreservesEveryFieldExactly) {
+// Every stored field survives exactly; wSum, needed only while candidates stream in, is not
+// stored and unpacks as 0.
+TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
   static_assert(sizeof(PackedReservoir) <= 32);
-  EXPECT_EQ(sizeof(PackedReservoir), 24u);
+  EXPECT_EQ(sizeof(PackedReservoir), 20u);
   std::mt19937 gen(5);
   for (int i = 0; i < 10000; ++i) {
     Reservoir r;
@@ -290,7 +292,7 @@ TEST(SharedReservoir, PackUnpackPreservesEveryFieldExactly) {
     ASSERT_EQ(u.lightIndex, r.lightIndex);
     ASSERT_EQ(u.uv, r.uv);
     ASSERT_EQ(u.targetPdf, r.targetPdf);
-    ASSERT_EQ(u.wSum, r.wSum);
+    ASSERT_EQ(u.wSum, 0.0f);
     ASSERT_EQ(u.M, r.M);
     ASSERT_EQ(u.W, r.W);
   }
@@ -303,7 +305,7 @@ TEST(SharedReservoir, PackUnpackPreservesEveryFieldExactly) {
 TEST(SharedReservoir, UnpackEmptiesReservoirsWithNanInfOrNegativeFields) {
   const float bad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
                        -std::numeric_limits<float>::infinity(), -1.0f, -1e-30f};
-  for (int field = 0; field < 4; ++field) {
+  for (int field = 0; field < 3; ++field) {
     for (float b : bad) {
       Reservoir r;
       r.lightIndex = 7u;
@@ -312,7 +314,7 @@ TEST(SharedReservoir, UnpackEmptiesReservoirsWithNanInfOrNegativeFields) {
       r.wSum = 2.0f;
       r.M = 3.0f;
       r.W = 4.0f;
-      float* f[] = {&r.targetPdf, &r.wSum, &r.M, &r.W};
+      float* f[] = {&r.targetPdf, &r.M, &r.W};  // the stored weights (wSum is not stored)
       *f[field] = b;
       const Reservoir u = reservoirUnpack(reservoirPack(r));
       EXPECT_EQ(u.lightIndex, kInvalidLight) << "field " << field << " value " << b;

@@ -1,0 +1,175 @@
+// The G-buffer's packed formats (shared/gbuffer_pack.h) on the CPU: round-trip error bounds of
+// every field, exact values where the format promises them, the clamps, and the world position
+// rebuilt from depth against a double-precision ray cast, including how far it lies from the
+// true surface compared with the shadow-ray offset (no self-shadowing acne).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <glm/glm.hpp>
+
+#include "shared/gbuffer_pack.h"
+#include "shared/shadow_ray.h"
+
+namespace restir::shared {
+namespace {
+
+std::mt19937 gen(20240613);
+float uniform(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(gen); }
+vec3 randomUnit() {
+  for (;;) {
+    vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    const float l = length(v);
+    if (l > 0.1f && l <= 1.0f) return v / l;
+  }
+}
+
+// Octahedral snorm16: the angle between a unit vector and its decoded form is below 1e-4 rad
+// everywhere on the sphere (the grid is 2 / 65534 = 3e-5 wide; the octahedral map stretches it
+// about 2x: 6.4e-5 measured), the result is unit length, and the axes come back exactly.
+TEST(SharedGBuffer, UnitVectorsRoundTripWithin1e4Radians) {
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const vec3 n = randomUnit();
+    const vec3 d = gbufferUnpackUnitVector(gbufferPackUnitVector(n));
+    ASSERT_NEAR(length(d), 1.0f, 1e-6f);
+    // In double: acos of a float dot product near 1 cannot resolve angles below ~1e-3.
+    const glm::dvec3 nd(n), dd(d);
+    worst = std::max(worst, std::atan2(glm::length(glm::cross(nd, dd)), glm::dot(nd, dd)));
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(worst, 1e-6) << "16 bits cannot be exact everywhere: the test would not see a coarser format";
+  for (const vec3 axis : {vec3(0, 0, 1), vec3(0, 0, -1), vec3(1, 0, 0), vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, -1, 0)}) {
+    EXPECT_EQ(gbufferUnpackUnitVector(gbufferPackUnitVector(axis)), axis);
+  }
+}
+
+// Base colour: sqrt-encoded 11/11/10 bits. The absolute error of a channel is at most half a
+// code of the square root: |c' - c| <= (sqrt c + 1/(2L)) / L with L = 2^bits - 1; 0 and 1 are exact.
+TEST(SharedGBuffer, BaseColorRoundTripWithinHalfASqrtCode) {
+  for (int i = 0; i < 100000; ++i) {
+    const vec3 c(uniform(0, 1), uniform(0, 1), uniform(0, 1));
+    const vec3 d = gbufferUnpackBaseColor(gbufferPackBaseColor(c));
+    const float levels[3] = {2047.0f, 2047.0f, 1023.0f};
+    for (int k = 0; k < 3; ++k) {
+      const float bound = (std::sqrt(c[k]) + 0.5f / levels[k]) / levels[k] + 1e-7f;
+      ASSERT_LE(std::abs(d[k] - c[k]), bound) << "channel " << k << " value " << c[k];
+    }
+  }
+  EXPECT_EQ(gbufferUnpackBaseColor(gbufferPackBaseColor(vec3(0.0f))), vec3(0.0f));
+  EXPECT_EQ(gbufferUnpackBaseColor(gbufferPackBaseColor(vec3(1.0f))), vec3(1.0f));
+  EXPECT_EQ(gbufferUnpackBaseColor(gbufferPackBaseColor(vec3(-1.0f, 2.0f, 0.5f))).x, 0.0f) << "clamped to [0, 1]";
+  // Relative error at a mid-grey albedo: 0.16 % or less.
+  const float grey = 0.18f;
+  EXPECT_LT(std::abs(gbufferUnpackBaseColor(gbufferPackBaseColor(vec3(grey))).x - grey) / grey, 1.6e-3f);
+}
+
+// Alpha rounds up to 8 bits: never below the value, less than 1/255 above it.
+TEST(SharedGBuffer, AlphaRoundsUpToEightBits) {
+  for (int i = 0; i <= 100000; ++i) {
+    const float a = float(i) / 100000.0f;
+    const float d = gbufferMaterialAlpha(gbufferPackMaterial(vec3(0.5f), a, 7u));
+    ASSERT_GE(d, a);
+    ASSERT_LT(d - a, 1.0f / 255.0f + 1e-6f);
+  }
+}
+
+// Surface: depth bit-exact, roughness and metalness within half a unorm16 code, the instance
+// field keeps 24 bits next to alpha, and the shading target keeps the motion bit-exact.
+TEST(SharedGBuffer, SurfaceMaterialAndShadingFieldsRoundTrip) {
+  for (int i = 0; i < 10000; ++i) {
+    const float depth = std::ldexp(uniform(1.0f, 2.0f), int(gen() % 40) - 20);
+    const float rough = uniform(0, 1), metal = uniform(0, 1);
+    const uvec4 s = gbufferPackSurface(depth, randomUnit(), randomUnit(), rough, metal);
+    ASSERT_EQ(gbufferSurfaceDepth(s), depth);
+    ASSERT_LE(std::abs(gbufferSurfaceRoughness(s) - rough), 0.5f / 65535.0f + 1e-7f);
+    ASSERT_LE(std::abs(gbufferSurfaceMetalness(s) - metal), 0.5f / 65535.0f + 1e-7f);
+    const uint instance = uint(gen()) % kGBufferMaxInstances;
+    const float alpha = uniform(0, 1);
+    const uvec2 m = gbufferPackMaterial(vec3(0.25f), alpha, instance);
+    ASSERT_EQ(gbufferMaterialInstance(m), instance);
+    ASSERT_GE(gbufferMaterialAlpha(m), alpha);
+    const vec2 motion(uniform(-3000, 3000), uniform(-3000, 3000));
+    const uint slot = uint(gen()) % 65536u;
+    const uvec4 t = gbufferPackShading(motion, vec3(1.0f), slot);
+    ASSERT_EQ(gbufferShadingMotion(t), motion);
+    ASSERT_EQ(gbufferShadingMaterialSlot(t), slot);
+  }
+  EXPECT_EQ(gbufferMaterialInstance(gbufferPackMaterial(vec3(0.0f), 1.0f, kGBufferNoInstance)), kGBufferNoInstance);
+  EXPECT_EQ(gbufferSurfaceDepth(gbufferEmptySurface()), 0.0f) << "a miss reads as no surface";
+  // A point behind the camera projects to -1e9 pixels: the motion keeps it (fp32), so the
+  // reprojected position stays far off screen.
+  EXPECT_EQ(gbufferShadingMotion(gbufferPackShading(vec2(-1e9f), vec3(0.0f), 0u)).x, -1e9f);
+}
+
+// Emission as half floats: relative error at most 2^-11 in the normal range, clamped to 65504
+// (no infinity from a firefly or a sun), NaN stored as 0.
+TEST(SharedGBuffer, EmissionIsHalfFloatClampedToTheHalfRange) {
+  for (int i = 0; i < 100000; ++i) {
+    const vec3 e(std::ldexp(uniform(1, 2), int(gen() % 28) - 14), uniform(0.001f, 60000.0f), uniform(0.5f, 1.0f));
+    const vec3 d = gbufferShadingEmission(gbufferPackShading(vec2(0.0f), e, 1u));
+    for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(d[k] - e[k]), e[k] * std::ldexp(1.0f, -11)) << k;
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  const vec3 big = gbufferShadingEmission(gbufferPackShading(vec2(0.0f), vec3(1e6f, inf, 3.0f), 1u));
+  EXPECT_EQ(big.x, kGBufferHalfMax);
+  EXPECT_EQ(big.y, kGBufferHalfMax);
+  EXPECT_EQ(big.z, 3.0f);
+  EXPECT_EQ(gbufferShadingEmission(gbufferPackShading(vec2(0.0f), vec3(std::nanf(""), 1.0f, 1.0f), 1u)), vec3(0.0f));
+}
+
+// A perspective camera at `eye` looking at `target` (the conventions of shared/camera.h).
+CameraData lookAtCamera(vec3 eye, vec3 target, float fovY, float aspect) {
+  CameraData c{};
+  c.position = eye;
+  c.forward = normalize(target - eye);
+  c.right = normalize(cross(c.forward, vec3(0, 1, 0)));
+  c.up = cross(c.right, c.forward);
+  c.tanHalfFovY = std::tan(0.5f * fovY);
+  c.aspect = aspect;
+  c.orthographic = 0u;
+  return c;
+}
+
+// Position from depth: for random cameras (near the origin and 1000 units away) and planes, the
+// rebuilt point of every pixel lies within 1e-6 x its coordinates' size of the double-precision
+// ray-plane intersection, so at most 1/100 of the ray offset scale (rayOffsetScale: 1e-4 of the
+// coordinates) off the plane: an offset shadow ray from it starts on the lit side, even at
+// grazing angles. The stored depth is what gbuffer.rgen writes (cameraLinearDepth of the hit).
+TEST(SharedGBuffer, PositionFromDepthStaysFarInsideTheRayOffset) {
+  const vec2 resolution(1920.0f, 1080.0f);
+  double worstRelative = 0.0, worstOffsetFraction = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const float scale = trial % 2 ? 1000.0f : 1.0f;
+    const vec3 eye = scale * vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+    const vec3 target = eye + vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)) * scale + vec3(0, 0, 1e-3f);
+    const CameraData cam = lookAtCamera(eye, target, uniform(0.3f, 1.5f), resolution.x / resolution.y);
+    // A plane through a point in front of the camera, at a random (possibly grazing) angle.
+    const glm::dvec3 n = glm::dvec3(randomUnit());
+    const glm::dvec3 p0 = glm::dvec3(eye) + glm::dvec3(cam.forward) * double(uniform(0.5f, 20.0f) * scale);
+    for (int k = 0; k < 200; ++k) {
+      const vec2 samplePos(uniform(0, resolution.x), uniform(0, resolution.y));
+      vec3 origin, direction;
+      cameraRay(cam, samplePos, resolution, origin, direction);
+      const glm::dvec3 o(origin), d(direction);
+      const double denom = glm::dot(n, d);
+      if (std::abs(denom) < 0.05) continue;  // nearly parallel: no stable hit to compare with
+      const double t = glm::dot(n, p0 - o) / denom;
+      if (t <= 0.0) continue;
+      const glm::dvec3 hit = o + d * t;
+      const float depth = cameraLinearDepth(cam, vec3(hit));
+      const vec3 rebuilt = gbufferReconstructPosition(cam, samplePos, resolution, depth);
+      const double size = std::max({1.0, std::abs(hit.x), std::abs(hit.y), std::abs(hit.z)});
+      worstRelative = std::max(worstRelative, glm::length(glm::dvec3(rebuilt) - hit) / size);
+      const double offPlane = std::abs(glm::dot(glm::dvec3(rebuilt) - hit, n));
+      worstOffsetFraction = std::max(worstOffsetFraction, offPlane / double(rayOffsetScale(rebuilt)));
+    }
+  }
+  EXPECT_LT(worstRelative, 1e-6);
+  EXPECT_LT(worstOffsetFraction, 0.01) << "the rebuilt point must stay far inside the shadow-ray offset";
+}
+
+}  // namespace
+}  // namespace restir::shared
