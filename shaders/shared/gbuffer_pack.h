@@ -86,9 +86,11 @@ RT_FN float gbufferUnpackAlpha(uint p) { return float(p) / 255.0f; }
 
 // ---- The targets ------------------------------------------------------------------------------
 
+// Roughness and metalness round half up (gbufferQuantize), not with GLSL's packUnorm2x16, whose
+// rounding of ties is left to the implementation: CPU and GPU then agree on every code.
 RT_FN uvec4 gbufferPackSurface(float depth, vec3 normal, vec3 geoNormal, float roughness, float metalness) {
   return uvec4(floatBitsToUint(depth), gbufferPackUnitVector(normal), gbufferPackUnitVector(geoNormal),
-               packUnorm2x16(vec2(roughness, metalness)));
+               gbufferQuantize(roughness, 65535.0f) | (gbufferQuantize(metalness, 65535.0f) << 16u));
 }
 RT_FN float gbufferSurfaceDepth(uvec4 s) { return uintBitsToFloat(s.x); }
 RT_FN vec3 gbufferSurfaceNormal(uvec4 s) { return gbufferUnpackUnitVector(s.y); }

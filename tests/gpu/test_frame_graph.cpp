@@ -3,6 +3,7 @@
 // an order that breaks it.
 #include "gpu_test_util.h"
 #include "scene/loader.h"
+#include "shared/reservoir.h"
 
 namespace restir::test {
 namespace {
@@ -49,8 +50,9 @@ TEST(FrameGraph, ReadingBeforeAnyWriteIsAnError) {
 }
 
 // Every allocation is counted under its category while it lives (vk/memory.h): a Renderer's
-// G-buffer holds at least its 13 rgba32f targets, the categories sum to the total, and
-// destroying the Renderer gives back everything it allocated.
+// G-buffer holds its packed targets (render::GBuffer::kBytesPerPixel, both frames), the reservoir
+// buffer made on the first frame at least the two slices the default plan needs, the categories
+// sum to the total, and destroying the Renderer gives back everything it allocated.
 TEST(FrameGraph, MemoryIsCountedByCategory) {
   const scene::Scene s = scene::loadScene("builtin:plane");
   render::RendererSettings rs;
@@ -59,10 +61,15 @@ TEST(FrameGraph, MemoryIsCountedByCategory) {
   const vk::MemoryTracker before = gpuContext().memory();
   {
     render::Renderer r(gpuContext(), s, rs);
+    render::FrameInput in;
+    in.camera = lookAt({0, 0, 4}, {0, 0, 0}, glm::radians(45.0f));
+    in.prevCamera = in.camera;
+    r.render(in);
     const vk::MemoryTracker& m = gpuContext().memory();
     auto bytes = [&](vk::MemoryCategory c) { return m.current[size_t(c)] - before.current[size_t(c)]; };
-    EXPECT_GE(bytes(vk::MemoryCategory::GBuffer), uint64_t(13 * 16 * 8 * 16));
-    EXPECT_GE(bytes(vk::MemoryCategory::Reservoirs), uint64_t(shared::kReservoirSlices * 16 * 8 * 24));
+    EXPECT_EQ(bytes(vk::MemoryCategory::GBuffer),
+              uint64_t(render::GBuffer::kBytesPerPixel * 16 * 8 + sizeof(shared::FrameConstants)));
+    EXPECT_GE(bytes(vk::MemoryCategory::Reservoirs), uint64_t(2 * 16 * 8 * sizeof(shared::PackedReservoir)));
     EXPECT_GT(bytes(vk::MemoryCategory::SceneGeometry), 0u);
     EXPECT_GT(bytes(vk::MemoryCategory::AccelerationStructures), 0u);
     uint64_t sum = 0;

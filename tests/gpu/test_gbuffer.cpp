@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gpu_test_util.h"
+#include "shared/gbuffer_pack.h"
 
 namespace restir::test {
 namespace {
@@ -60,10 +61,21 @@ TEST_F(GBuffer, PlaneAtKnownDistanceHeadOn) {
       EXPECT_NEAR(g[0], 0.0, 1e-6);
       EXPECT_NEAR(g[1], 0.0, 1e-6);
       EXPECT_NEAR(g[2], 1.0, 1e-6);
-      EXPECT_FLOAT_EQ(n[3], 0.3f);  // roughness
-      EXPECT_FLOAT_EQ(g[3], 0.7f);  // metalness
+      // Material values exactly as the packed G-buffer keeps them (shared/gbuffer_pack.h:
+      // roughness and metalness unorm16, base colour sqrt-encoded 11/11/10 bits, alpha unorm8).
+      const shared::uvec4 packed = shared::gbufferPackSurface(1.0f, {0, 0, 1}, {0, 0, 1}, 0.3f, 0.7f);
+      EXPECT_FLOAT_EQ(n[3], shared::gbufferSurfaceRoughness(packed));
+      EXPECT_FLOAT_EQ(g[3], shared::gbufferSurfaceMetalness(packed));
+      EXPECT_NEAR(n[3], 0.3f, 0.5f / 65535.0f);
+      EXPECT_NEAR(g[3], 0.7f, 0.5f / 65535.0f);
       const float* a = f.albedo.at(x, y);
-      for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(a[c], base[c]);
+      const shared::uvec2 material = shared::gbufferPackMaterial({base.x, base.y, base.z}, base.w, 0u);
+      const shared::vec3 kept = shared::gbufferMaterialBaseColor(material);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_FLOAT_EQ(a[c], kept[c]);
+        EXPECT_NEAR(a[c], base[c], 1e-3f);
+      }
+      EXPECT_FLOAT_EQ(a[3], base[3]);
       EXPECT_FLOAT_EQ(f.emission.at(x, y)[3], 1.0f);  // material 0 + 1
     }
   }
@@ -266,7 +278,9 @@ TEST_F(GBuffer, MultiPrimitiveMeshHitsEveryGeometry) {
   for (int i = 0; i < 3; ++i) {
     glm::dvec2 px = dc.project(glm::dvec3(centres[i]), kRes);
     const float* a = f.albedo.at(uint32_t(px.x), uint32_t(px.y));
-    EXPECT_FLOAT_EQ(a[0], 0.2f * float(i + 1)) << "primitive " << i;
+    // The base colour as the packed G-buffer keeps it (shared/gbuffer_pack.h).
+    const float kept = shared::gbufferUnpackBaseColor(shared::gbufferPackBaseColor({0.2f * float(i + 1), 0, 0})).x;
+    EXPECT_FLOAT_EQ(a[0], kept) << "primitive " << i;
     EXPECT_FLOAT_EQ(f.emission.at(uint32_t(px.x), uint32_t(px.y))[3], float(i + 1)) << "material of primitive " << i;
   }
 }
