@@ -27,19 +27,19 @@ struct BilateralConstants {
 
 // ---- SVGF (svgf_*.comp), set kSetPass. Each binding's format is stated here once; svgf_pass.cpp
 // creates the images with it and svgf_common.h declares them with the matching qualifier. ----
-RT_CONST uint kSvgfBindingLighting = 0u;      // rgba16f: noisy lighting of this frame
+RT_CONST uint kSvgfBindingLighting = 0u;      // rgba16f: noisy lighting of this frame (render::FrameImages::lighting); SVGF
+                                              // then uses it as scratch: the integrated colour, and the even a-trous levels' output
 RT_CONST uint kSvgfBindingPrevColor = 1u;     // rgba16f: last frame's colour history (rgb demodulated first a-trous output, a history length)
 RT_CONST uint kSvgfBindingPrevMoments = 2u;   // rg32f: last frame's luminance moments (x mu_1, y mu_2)
 RT_CONST uint kSvgfBindingMoments = 3u;       // rg32f: this frame's moments, same layout
-RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba16f: temporally integrated demodulated colour, a history length
-                                              // (the image level 0 writes its output to: it is dead by then)
-RT_CONST uint kSvgfBindingDepth = 5u;         // r32ui: the guide's depth gradient, half2 |dz/dx| |dz/dy| (depth and normal: the G-buffer)
-RT_CONST uint kSvgfBindingVariance = 6u;      // rgba32f: x luminance variance (Section 4.2), y history length (the `variance`
+RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba16f: temporally integrated demodulated colour, a history length: the
+                                              // lighting image, written in place (each pixel reads its lighting first)
+RT_CONST uint kSvgfBindingVariance = 5u;      // rgba32f: x luminance variance (Section 4.2), y history length (the `variance`
                                               // AOV; a 1 x 1 placeholder unless asked for)
-RT_CONST uint kSvgfBindingAtrousIn = 7u;      // rgba16f: a-trous input, rgb demodulated colour, a variance
-RT_CONST uint kSvgfBindingAtrousOut = 8u;     // rgba16f: a-trous output, same layout; the last level's is the denoised
+RT_CONST uint kSvgfBindingAtrousIn = 6u;      // rgba16f: a-trous input, rgb demodulated colour, a variance
+RT_CONST uint kSvgfBindingAtrousOut = 7u;     // rgba16f: a-trous output, same layout; the last level's is the denoised
                                               // lighting (modulated by albedo, a = 1)
-RT_CONST uint kSvgfBindingColor = 9u;         // rgba16f: this frame's colour history, written by level 0
+RT_CONST uint kSvgfBindingColor = 8u;         // rgba16f: this frame's colour history, written by level 0
 RT_CONST uint kSvgfMaxIterations = 8u;        // a-trous levels at most
 
 struct SvgfConstants {

@@ -6,12 +6,11 @@
 
 layout(local_size_x = kDenoiseGroupSize, local_size_y = kDenoiseGroupSize) in;
 
-layout(set = kSetPass, binding = kSvgfBindingLighting, rgba16f) uniform readonly image2D uLighting;
+layout(set = kSetPass, binding = kSvgfBindingLighting, rgba16f) uniform image2D uLighting;
 layout(set = kSetPass, binding = kSvgfBindingPrevColor, rgba16f) uniform readonly image2D uPrevColor;
 layout(set = kSetPass, binding = kSvgfBindingPrevMoments, rg32f) uniform readonly image2D uPrevMoments;
 layout(set = kSetPass, binding = kSvgfBindingMoments, rg32f) uniform image2D uMoments;
 layout(set = kSetPass, binding = kSvgfBindingIntegrated, rgba16f) uniform image2D uIntegrated;
-layout(set = kSetPass, binding = kSvgfBindingDepth, r32ui) uniform uimage2D uGuide;
 layout(set = kSetPass, binding = kSvgfBindingVariance, rgba32f) uniform writeonly image2D uVariance;
 layout(set = kSetPass, binding = kSvgfBindingAtrousIn, rgba16f) uniform readonly image2D uAtrousIn;
 layout(set = kSetPass, binding = kSvgfBindingAtrousOut, rgba16f) uniform writeonly image2D uAtrousOut;
@@ -25,9 +24,10 @@ void storeVarianceAov(ivec2 p, vec4 v) {
   if (all(lessThan(p, imageSize(uVariance)))) imageStore(uVariance, p, v);
 }
 
-// The per-pixel edge-stopping guide of the later stages: linear depth and shading normal from
-// the G-buffer's surface target (one 16-byte load a tap), and the absolute depth gradient
-// (|dz/dx|, |dz/dy|) the reprojection stage stores as half2 in the guide image.
+// The per-pixel edge-stopping guide: linear depth and shading normal from the G-buffer's surface
+// target (one 16-byte load a tap), and at the centre pixel the absolute depth gradient
+// (|dz/dx|, |dz/dy|) from its neighbours' depths, rounded to half floats as the guide image that
+// held it before did.
 struct Guide {
   float depth;
   vec2 slope;
@@ -35,7 +35,18 @@ struct Guide {
   bool valid;
 };
 
-uint packGuide(vec2 slope) { return packHalf2x16(slope); }
+// The one-sided depth difference of smaller magnitude towards +d and -d (0 without neighbours):
+// at a depth edge, the side on the same surface.
+float depthSlope(ivec2 pixel, float z, ivec2 d) {
+  float best = 1e30;
+  for (int s = -1; s <= 1; s += 2) {
+    ivec2 q = pixel + s * d;
+    if (!inScreen(q)) continue;
+    float zq = gbufferDepth(q);
+    if (zq > 0.0) best = min(best, abs(zq - z));
+  }
+  return best < 1e30 ? best : 0.0;
+}
 
 // Depth and normal of q only (what the taps need).
 Guide loadGuideGeometry(ivec2 q) {
@@ -50,7 +61,10 @@ Guide loadGuideGeometry(ivec2 q) {
 
 Guide loadGuide(ivec2 q) {
   Guide r = loadGuideGeometry(q);
-  r.slope = unpackHalf2x16(imageLoad(uGuide, q).x);
+  if (r.valid) {
+    vec2 slope = vec2(depthSlope(q, r.depth, ivec2(1, 0)), depthSlope(q, r.depth, ivec2(0, 1)));
+    r.slope = unpackHalf2x16(packHalf2x16(slope));
+  }
   return r;
 }
 

@@ -36,20 +36,18 @@ void SvgfPass::allocate(VkCommandBuffer cmd) {
   auto image = [&](VkFormat format, const char* name) {
     return vk::Image(ctx, gbuffer.width(), gbuffer.height(), format, usage, name);
   };
-  // Formats: denoise_io.h. 52 bytes a pixel: colour history 2 x 8, moments 2 x 8, ping and pong
-  // 2 x 8 (pong also holds the integrated colour until level 0 overwrites it, and one of the two
-  // the denoised output), the depth-gradient guide 4.
+  // Formats: denoise_io.h. 40 bytes a pixel: colour history 2 x 8, moments 2 x 8, ping 8. The
+  // frame's lighting image (rgba16f, dead once reprojection read it) serves as the second
+  // a-trous image: reprojection writes the integrated colour into it, level 0 its output, and
+  // the last level's output is it or ping.
   const VkFormat half = VK_FORMAT_R16G16B16A16_SFLOAT;
   m_color = {image(half, "svgf colour history 0"), image(half, "svgf colour history 1")};
   m_moments = {image(VK_FORMAT_R32G32_SFLOAT, "svgf moments 0"), image(VK_FORMAT_R32G32_SFLOAT, "svgf moments 1")};
-  m_depth = image(VK_FORMAT_R32_UINT, "svgf guide");
   const bool variance = m_resources.aovs.variance;  // else a 1 x 1 placeholder (render::AovImages)
   m_variance = vk::Image(ctx, variance ? gbuffer.width() : 1, variance ? gbuffer.height() : 1,
                          VK_FORMAT_R32G32B32A32_SFLOAT, usage, "svgf variance");
   m_ping = image(half, "svgf ping");
-  m_pong = image(half, "svgf pong");
-  for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_depth, &m_variance, &m_ping,
-                             &m_pong}) {
+  for (const vk::Image* i : {&m_color[0], &m_color[1], &m_moments[0], &m_moments[1], &m_variance, &m_ping}) {
     vk::transitionImage(cmd, i->handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
   }
 
@@ -61,10 +59,10 @@ void SvgfPass::allocate(VkCommandBuffer cmd) {
   for (uint32_t parity = 0; parity < 2; ++parity) {
     auto& sets = m_sets[parity];
     for (auto& set : sets) set = vk::DescriptorSet(ctx, bindings, 0, "svgf");
-    // Reprojection writes the integrated colour into pong, variance reads it and writes ping.
-    writeSet(sets[0], parity, m_pong, m_ping);
-    // Level i reads level i - 1's output (level 0: ping) and writes the other image: pong for even
-    // levels, ping for odd ones; level 0 also writes the colour history.
+    // Reprojection writes the integrated colour over the lighting, variance reads it and writes ping.
+    writeSet(sets[0], parity, lighting(), m_ping);
+    // Level i reads level i - 1's output (level 0: ping) and writes the other image: the lighting
+    // image for even levels, ping for odd ones; level 0 also writes the colour history.
     const vk::Image* in = &m_ping;
     for (uint32_t i = 0; i < shared::kSvgfMaxIterations; ++i) {
       const vk::Image* out = levelOutput(i);
@@ -87,8 +85,7 @@ void SvgfPass::writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image
   set.writeStorageImage(shared::kSvgfBindingPrevColor, m_color[1 - parity].view());
   set.writeStorageImage(shared::kSvgfBindingPrevMoments, m_moments[1 - parity].view());
   set.writeStorageImage(shared::kSvgfBindingMoments, m_moments[parity].view());
-  set.writeStorageImage(shared::kSvgfBindingIntegrated, m_pong.view());
-  set.writeStorageImage(shared::kSvgfBindingDepth, m_depth.view());
+  set.writeStorageImage(shared::kSvgfBindingIntegrated, lighting().view());
   set.writeStorageImage(shared::kSvgfBindingVariance, m_variance.view());
   set.writeStorageImage(shared::kSvgfBindingAtrousIn, atrousIn.view());
   set.writeStorageImage(shared::kSvgfBindingAtrousOut, atrousOut.view());

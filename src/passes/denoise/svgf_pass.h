@@ -27,7 +27,8 @@ class SvgfPass : public render::Pass {
   bool enabled(const render::RendererSettings& settings) const override;
   render::PassIo io() const override {
     using render::Resource;
-    return {{Resource::GBuffer, Resource::PrevGBuffer, Resource::Lighting}, {Resource::Denoised}};
+    // The lighting image is also SVGF's scratch (denoise_io.h): it is written as well.
+    return {{Resource::GBuffer, Resource::PrevGBuffer, Resource::Lighting}, {Resource::Denoised, Resource::Lighting}};
   }
   // Records the stages (timer scope "svgf"; images and pipelines are made on first use) and points
   // FrameContext::composited at output(). History is used when the previous frame ran SVGF with no
@@ -51,13 +52,14 @@ class SvgfPass : public render::Pass {
   static constexpr size_t kSetsPerParity = 1 + shared::kSvgfMaxIterations;
   void allocate(VkCommandBuffer cmd);
   void writeSet(vk::DescriptorSet& set, uint32_t parity, const vk::Image& atrousIn, const vk::Image& atrousOut);
-  const vk::Image* levelOutput(uint32_t level) const { return level % 2 ? &m_ping : &m_pong; }
+  const vk::Image& lighting() const { return m_resources.images.lighting(); }
+  const vk::Image* levelOutput(uint32_t level) const { return level % 2 ? &m_ping : &lighting(); }
 
   render::PassResources m_resources;
   std::array<vk::Image, 2> m_color;    // colour history (level 0 output), ping-pong by parity
   std::array<vk::Image, 2> m_moments;  // mu_1, mu_2, ping-pong by parity
-  vk::Image m_depth, m_variance, m_ping, m_pong;  // m_depth: the guide's depth gradient (r32ui)
-  const vk::Image* m_output = &m_pong;             // the last level's output image
+  vk::Image m_variance, m_ping;
+  const vk::Image* m_output = &m_ping;  // the last level's output image (ping or the lighting image)
   std::array<std::array<vk::DescriptorSet, kSetsPerParity>, 2> m_sets;
   std::unique_ptr<vk::ComputePipeline> m_reproject, m_varianceEstimate, m_atrous;
   uint32_t m_parity = 0;

@@ -3,22 +3,9 @@
 // history and luminance moments through the motion vectors (passes/gbuffer/reprojection.glsl
 // rejects taps whose previous surface differs in instance, depth or normal), and blends with
 // this frame's demodulated lighting by Eq. 1. Writes the integrated colour with the history
-// length in alpha, the moments, and the depth gradient of the edge-stopping guide (svgf_common.h).
+// length in alpha over the lighting image (each pixel reads its own lighting first), and the moments.
 #include "passes/denoise/svgf_common.h"
 #include "passes/gbuffer/reprojection.glsl"
-
-// The one-sided depth difference of smaller magnitude towards +d and -d (0 without neighbours):
-// at a depth edge, the side on the same surface.
-float depthSlope(ivec2 pixel, float z, ivec2 d) {
-  float best = 1e30;
-  for (int s = -1; s <= 1; s += 2) {
-    ivec2 q = pixel + s * d;
-    if (!inScreen(q)) continue;
-    float zq = gbufferDepth(q);
-    if (zq > 0.0) best = min(best, abs(zq - z));
-  }
-  return best < 1e30 ? best : 0.0;
-}
 
 void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
@@ -26,7 +13,6 @@ void main() {
   GBufferSurface s = gbufferSurface(pixel);
   vec3 lighting = sanitize(imageLoad(uLighting, pixel).xyz);
   if (!(s.depth > 0.0)) {
-    imageStore(uGuide, pixel, uvec4(0u));
     imageStore(uIntegrated, pixel, toHalfRange(vec4(lighting, 0.0)));
     imageStore(uMoments, pixel, vec4(0.0));
     return;
@@ -38,7 +24,6 @@ void main() {
   vec2 moments = vec2(l, l * l);
 
   vec3 normal = s.normal;
-  imageStore(uGuide, pixel, uvec4(packGuide(vec2(depthSlope(pixel, z, ivec2(1, 0)), depthSlope(pixel, z, ivec2(0, 1)))), 0u, 0u, 0u));
   vec3 prevColor = vec3(0.0);
   float prevLength = 0.0;        // the colour history's alpha
   vec2 prevMoments = vec2(0.0);  // mu_1, mu_2
