@@ -935,6 +935,40 @@ TEST_F(DirectAov, ShadowedIsOneInUmbra) {
   EXPECT_EQ(wrong, 0u) << "of " << total << " shadow pixels, " << wrong << " have shadowed != 1";
 }
 
+// The G-buffer stores depth, not position: shading points are rebuilt along the primary ray
+// (shared/gbuffer_pack.h). An unoccluded plane far from the origin (coordinates near 1000),
+// seen and lit at grazing angles (camera 3 degrees, point light 2 degrees above the plane), must
+// show no self-shadowing: every shadow ray from a rebuilt point that the light reaches is
+// unblocked, so the shadowed AOV is 0 on every pixel of the plane, on this frame and the next
+// (which also reads last frame's rebuilt points in temporal reuse).
+TEST(DirectSelfShadowing, PositionsFromDepthCastNoShadowOnAnOpenPlaneAtGrazingAngles) {
+  TestScene t;
+  const glm::vec3 centre(1000.0f, -800.0f, 0.0f);
+  t.addQuad(centre, {400, 0, 0}, {0, -400, 0}, makeMaterial({0.5f, 0.5f, 0.5f, 1}, 1.0f, 0.0f));
+  scene::PunctualLight l;
+  l.type = scene::PunctualLight::Type::Point;
+  l.position = centre + glm::vec3(-300.0f, 0.0f, 300.0f * std::tan(glm::radians(2.0f)));
+  l.intensity = 1e5f;
+  t.scene.punctualLights.push_back(l);
+  const glm::vec3 eye = centre + glm::vec3(-200.0f, 0.0f, 200.0f * std::tan(glm::radians(3.0f)));
+  const scene::Camera cam = lookAt(eye, centre + glm::vec3(100.0f, 0.0f, 0.0f), glm::radians(40.0f), {0, 0, 1});
+  const uint32_t W = 96, H = 64;
+  size_t plane = 0, shadowedPixels = 0;
+  renderStill(t.scene, cam, settingsFor(W, H, kRestirBiased, true), 0, 2, [&](const render::Renderer& r, uint32_t) {
+    const ImageF shadowed = r.readback(Aov::Shadowed);
+    const ImageF position = r.readbackTarget(render::GBufferTarget::Position);
+    for (uint32_t y = 0; y < H; ++y) {
+      for (uint32_t x = 0; x < W; ++x) {
+        if (position.at(x, y)[3] <= 0.0f) continue;
+        ++plane;
+        if (shadowed.at(x, y)[0] != 0.0f) ++shadowedPixels;
+      }
+    }
+  });
+  EXPECT_GT(plane, size_t(W * H) / 2);  // over both frames: the plane fills the lower half of the image
+  EXPECT_EQ(shadowedPixels, 0u) << "of " << plane << " plane pixels";
+}
+
 const ModeCase kRestirNoReuse{"RestirNoReuse", DirectMode::Restir, ReuseMode::None, BiasMode::Biased, true};
 INSTANTIATE_TEST_SUITE_P(, DirectAov, ::testing::Values(kRis, kRestirNoReuse, kRestirBiased, kRestirUnbiased),
                          [](const auto& param) { return std::string(param.param.name); });
