@@ -75,6 +75,7 @@ TEST(ReservoirSlices, EveryStageFindsItsInputOverFrames) {
           Replay replay;
           uint32_t history = Plan::kNone;
           uint32_t most = 0;
+          const uint32_t needed = reservoirSlicesNeeded(temporal, keep, iterations, feedback);
           for (int f = 0; f < 6; ++f) {
             const Plan p = planReservoirSlices(history, temporal, keep, iterations, feedback);
             SCOPED_TRACE(testing::Message() << "temporal " << temporal << " keepInitial " << keep << " iterations "
@@ -85,6 +86,8 @@ TEST(ReservoirSlices, EveryStageFindsItsInputOverFrames) {
             if (temporal) used.insert(p.temporal);
             for (uint32_t i = 0; i < p.spatialIterations; ++i) used.insert(p.spatial[i]);
             for (uint32_t s : used) EXPECT_LT(s, p.slices);
+            // What the pass allocates up front covers every frame: no growth (and lost history) later.
+            EXPECT_LE(p.slices, needed);
             most = std::max(most, p.slices);
             history = p.nextHistory;
           }
@@ -102,11 +105,16 @@ TEST(ReservoirSlices, DefaultsNeedTwoSlices) {
   for (int f = 0; f < 4; ++f) {
     const Plan p = planReservoirSlices(history, true, false, 1, false);
     EXPECT_EQ(p.slices, 2u) << "frame " << f;
+    EXPECT_EQ(reservoirSlicesNeeded(true, false, 1, false), 2u);
     EXPECT_EQ(p.temporal, p.initial) << "temporal reuse writes over its own-pixel input";
     history = p.nextHistory;
   }
-  // With the initial reservoirs kept (boiling filter or the shadowed AOV): three.
+  // With the initial reservoirs kept (boiling filter or the shadowed AOV): three, also without
+  // spatial reuse (the history, initial and temporal slices; DirectAov.TemporalCapBoundsReservoirM
+  // lost frame 1's history when the buffer first grew from two to three).
   EXPECT_EQ(planReservoirSlices(1, true, true, 1, false).slices, 3u);
+  EXPECT_EQ(planReservoirSlices(Plan::kNone, true, true, 0, false).slices, 2u);
+  EXPECT_EQ(reservoirSlicesNeeded(true, true, 0, false), 3u);
   // Spatial reuse only: initial and one output.
   EXPECT_EQ(planReservoirSlices(Plan::kNone, false, false, 1, false).slices, 2u);
   EXPECT_EQ(planReservoirSlices(Plan::kNone, false, false, 0, false).slices, 1u);

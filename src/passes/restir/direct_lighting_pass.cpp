@@ -181,13 +181,16 @@ void DirectLightingPass::record(render::FrameContext& frame) {
   // Shade reads the initial reservoirs only for the debug AOV (an occluded initial pick).
   const bool debugInitial = c.visibilityReuse != 0u && m_resources.aovs.directDebug;
   const uint32_t iterations = settings.spatial() ? std::max(1u, settings.spatialIterations) : 0u;
+  const bool keepInitial = boiling || debugInitial;
+  // Sized for every frame of these settings at once, so that only a settings change grows it
+  // (which drops the history).
+  const uint32_t needed = reservoirSlicesNeeded(temporal, keepInitial, iterations, settings.spatialFeedback);
+  if (needed > m_slices) ensureSlices(needed);
   const uint32_t history = m_historyValid ? m_historySlice : ReservoirSlicePlan::kNone;
-  ReservoirSlicePlan plan = planReservoirSlices(history, temporal, boiling || debugInitial, iterations,
-                                                settings.spatialFeedback);
-  if (plan.slices > m_slices) {
-    ensureSlices(plan.slices);  // drops the history: plan again without it
-    plan = planReservoirSlices(ReservoirSlicePlan::kNone, temporal, boiling || debugInitial, iterations,
-                               settings.spatialFeedback);
+  ReservoirSlicePlan plan = planReservoirSlices(history, temporal, keepInitial, iterations, settings.spatialFeedback);
+  if (plan.slices > m_slices) {  // a history left by other settings: start without it
+    ensureSlices(plan.slices);
+    plan = planReservoirSlices(ReservoirSlicePlan::kNone, temporal, keepInitial, iterations, settings.spatialFeedback);
   }
   c.initialSlice = plan.initial;
   const bool traceReuse = c.biasMode == shared::kBiasUnbiased && c.visibilityReuse != 0u;

@@ -70,4 +70,20 @@ inline ReservoirSlicePlan planReservoirSlices(uint32_t history, bool temporal, b
   return plan;
 }
 
+// The slices a run with these settings needs in every frame, whichever slice its history is in:
+// the fixed point of "the most any history slot below the count asks for". Allocating this many
+// up front means the buffer never grows (and drops the history) on the second frame.
+inline uint32_t reservoirSlicesNeeded(bool temporal, bool keepInitial, uint32_t spatialIterations, bool feedback) {
+  uint32_t count = planReservoirSlices(ReservoirSlicePlan::kNone, temporal, keepInitial, spatialIterations, feedback).slices;
+  if (!temporal) return count;
+  for (;;) {
+    uint32_t most = count;
+    for (uint32_t h = 0; h < count; ++h) {
+      most = std::max(most, planReservoirSlices(h, temporal, keepInitial, spatialIterations, feedback).slices);
+    }
+    if (most == count) return count;
+    count = most;
+  }
+}
+
 }  // namespace restir::passes
