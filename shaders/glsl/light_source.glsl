@@ -58,6 +58,22 @@ uint sampleSourceLight(inout Rng rng) {
   return pc.source == kSourcePower ? aliasResolve(bucket, uAlias.entries[bucket], u1) : bucket;
 }
 
+// sampleSourceLight (the same light from the same random numbers) with its probability under
+// this pass's source, sourceLightPdf(light) bit for bit, from the one alias entry the draw read
+// (AliasEntry::aliasPdf) instead of a second random read of the table.
+uint sampleSourceLightWithPdf(inout Rng rng, out float pdf) {
+  uint bits = rngNextUint(rng);
+  float u1 = rngNext(rng);
+  uint bucket = uniformIndex(bits, pc.lightCount);
+  if (pc.source != kSourcePower) {
+    pdf = 1.0 / float(pc.lightCount);
+    return bucket;
+  }
+  AliasEntry e = uAlias.entries[bucket];
+  pdf = aliasResolvedPdf(e, u1);
+  return aliasResolve(bucket, e, u1);
+}
+
 // Solid-angle density with which source distribution `source` produces a point of light
 // `index` (record l) seen at distance dist with |cos| lightCosine at the light, in direction wi
 // (unit, towards the light): the area density converted for triangles, the environment's own

@@ -9,18 +9,20 @@
 
 #include "core/error.h"
 #include "passes/indirect/indirect_io.h"
+#include "shared/light_packing.h"
 #include "vk/check.h"
 
 namespace restir::render {
 namespace {
 
-// Copies `bytes` into the start of an existing device-local buffer (made by vk::uploadBuffer,
+// Copies `bytes` to `offset` (bytes) of an existing device-local buffer (made by vk::uploadBuffer,
 // so it has TRANSFER_DST) through a staging buffer, and waits.
-void overwriteBuffer(const vk::Context& ctx, const vk::Buffer& buffer, const void* data, VkDeviceSize bytes) {
+void overwriteBuffer(const vk::Context& ctx, const vk::Buffer& buffer, const void* data, VkDeviceSize bytes,
+                     VkDeviceSize offset = 0) {
   vk::Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUsage::Upload, "environment update");
   std::memcpy(staging.mapped(), data, bytes);
   ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    VkBufferCopy region{0, 0, bytes};
+    VkBufferCopy region{0, offset, bytes};
     vkCmdCopyBuffer(cmd, staging.handle(), buffer.handle(), 1, &region);
   });
 }
@@ -94,6 +96,10 @@ GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const st
   if (alias.empty()) alias.push_back(shared::AliasEntry{});
   m_records = vk::uploadBuffer(ctx, lights.data(), lights.size() * sizeof(lights[0]), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                "lights");
+  std::vector<shared::CompactLight> compact(lights.size());
+  for (size_t i = 0; i < lights.size(); ++i) compact[i] = shared::compactLightFromRecord(lights[i]);
+  m_compact = vk::uploadBuffer(ctx, compact.data(), compact.size() * sizeof(compact[0]),
+                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "compact lights");
   m_alias = vk::uploadBuffer(ctx, alias.data(), alias.size() * sizeof(alias[0]), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                              "light alias table");
   const std::vector<uint32_t> lookup = buildEmitterLookup(scene, tlasInstances, m_list);
@@ -156,6 +162,8 @@ bool GpuLights::updateEnvironment(const scene::Scene& scene) {
     m_list.power[index] = shared::lightPower(*record, scene::lightCrossSection(scene));
     m_list.powerTable = scene::buildAliasTable(m_list.power);  // the same length: every light as before
     overwriteBuffer(m_ctx, m_records, m_list.lights.data(), m_list.lights.size() * sizeof(m_list.lights[0]));
+    const shared::CompactLight compact = shared::compactLightFromRecord(*record);
+    overwriteBuffer(m_ctx, m_compact, &compact, sizeof(compact), VkDeviceSize(index) * sizeof(compact));
     overwriteBuffer(m_ctx, m_alias, m_list.powerTable.data(), m_list.powerTable.size() * sizeof(m_list.powerTable[0]));
   }
   if (m_map) {

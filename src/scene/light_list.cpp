@@ -21,7 +21,7 @@ std::vector<shared::AliasEntry> buildAliasTable(const std::vector<float>& weight
     const double p = weights[i] > 0.0f ? double(weights[i]) / total : 0.0;
     table[i].pdf = float(p);
     table[i].alias = uint32_t(i);
-    table[i].pad = 0;
+    table[i].aliasPdf = 0.0f;
     scaled[i] = p * double(n);
     (scaled[i] < 1.0 ? small : large).push_back(uint32_t(i));
   }
@@ -47,6 +47,7 @@ std::vector<shared::AliasEntry> buildAliasTable(const std::vector<float>& weight
   for (size_t i = 0; i < n; ++i) {
     if (table[i].alias == i && table[i].threshold < 1.0f) table[i].alias = heaviest;
   }
+  for (shared::AliasEntry& e : table) e.aliasPdf = table[e.alias].pdf;
   return table;
 }
 

@@ -31,8 +31,8 @@ std::optional<shared::LightRecord> environmentLight(const Scene& scene);
 float lightCrossSection(const Scene& scene);
 
 // Vose's alias method: entry i keeps item i with probability threshold_i, else gives alias_i;
-// pdf_i = w_i / sum(w). Zero or negative weights are never chosen. All-zero weights give an
-// empty table.
+// pdf_i = w_i / sum(w), aliasPdf_i = pdf of alias_i (the same float). Zero or negative weights
+// are never chosen. All-zero weights give an empty table.
 std::vector<shared::AliasEntry> buildAliasTable(const std::vector<float>& weights);
 
 }  // namespace restir::scene

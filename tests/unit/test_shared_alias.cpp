@@ -19,6 +19,8 @@ namespace {
 using restir::test::chiSquaredCritical1e4;
 
 using shared::AliasEntry;
+using shared::aliasResolve;
+using shared::aliasResolvedPdf;
 
 float uniform01(std::mt19937& gen) { return float(gen() >> 8) * (1.0f / 16777216.0f); }
 
@@ -83,6 +85,21 @@ TEST(SharedAlias, PdfIsWeightOverSum) {
       EXPECT_LT(table[i].alias, table.size()) << c.name;
       EXPECT_GE(table[i].threshold, 0.0f) << c.name;
       EXPECT_LE(table[i].threshold, 1.0f) << c.name;
+    }
+  }
+}
+
+// The pdf a draw reports from its one entry (aliasResolvedPdf, what ReSTIR's candidates divide
+// by) is, bit for bit, the chosen item's own pdf, for both outcomes of every bucket.
+TEST(SharedAlias, ResolvedPdfIsTheChosenItemsOwnPdf) {
+  for (const Case& c : cases()) {
+    const auto table = buildAliasTable(c.weights);
+    for (uint32_t b = 0; b < table.size(); ++b) {
+      EXPECT_EQ(table[b].aliasPdf, table[table[b].alias].pdf) << c.name << " bucket " << b;
+      for (float u1 : {0.0f, std::nextafter(table[b].threshold, 0.0f), table[b].threshold, 0.5f, 0.99999994f}) {
+        const uint32_t item = aliasResolve(b, table[b], u1);
+        EXPECT_EQ(aliasResolvedPdf(table[b], u1), table[item].pdf) << c.name << " bucket " << b << " u1 " << u1;
+      }
     }
   }
 }

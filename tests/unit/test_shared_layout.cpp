@@ -18,6 +18,7 @@
 #include "shared/alias_table.h"
 #include "shared/camera.h"
 #include "shared/environment.h"
+#include "shared/light_packing.h"
 #include "shared/lights.h"
 #include "shared/reservoir.h"
 #include "shared/scene_types.h"
@@ -109,7 +110,7 @@ TEST(SharedLayout, AliasEntryIs16Bytes) {
   RESTIR_EXPECT_OFFSET(AliasEntry, threshold, 0);
   RESTIR_EXPECT_OFFSET(AliasEntry, alias, 4);
   RESTIR_EXPECT_OFFSET(AliasEntry, pdf, 8);
-  RESTIR_EXPECT_OFFSET(AliasEntry, pad, 12);
+  RESTIR_EXPECT_OFFSET(AliasEntry, aliasPdf, 12);
 }
 
 TEST(SharedLayout, EnvironmentMapInfoIs32Bytes) {
@@ -187,10 +188,21 @@ TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
   RESTIR_EXPECT_PUSH_CONSTANTS(RestirGiConstants, minReuseRoughness, 17);
 }
 
-TEST(SharedLayout, PresampledLightIs128Bytes) {
-  RESTIR_EXPECT_SIZE(PresampledLight, 128);
-  RESTIR_EXPECT_OFFSET(PresampledLight, lightIndex, sizeof(LightRecord));
-  RESTIR_EXPECT_OFFSET(PresampledLight, sourcePdf, sizeof(LightRecord) + 4);
+TEST(SharedLayout, PresampledLightIs64Bytes) {
+  RESTIR_EXPECT_SIZE(PresampledLight, 64);
+  RESTIR_EXPECT_OFFSET(PresampledLight, light, 0);
+  RESTIR_EXPECT_OFFSET(PresampledLight, lightIndex, sizeof(CompactLight));
+  RESTIR_EXPECT_OFFSET(PresampledLight, sourcePdf, sizeof(CompactLight) + 4);
+}
+
+TEST(SharedLayout, CompactLightIs48Bytes) {
+  RESTIR_EXPECT_SIZE(CompactLight, 48);
+  RESTIR_EXPECT_OFFSET(CompactLight, p0, 0);
+  RESTIR_EXPECT_OFFSET(CompactLight, scalar, 12);
+  RESTIR_EXPECT_OFFSET(CompactLight, p1, 16);
+  RESTIR_EXPECT_OFFSET(CompactLight, emissionRG, 28);
+  RESTIR_EXPECT_OFFSET(CompactLight, p2, 32);
+  RESTIR_EXPECT_OFFSET(CompactLight, emissionBFlags, 44);
 }
 
 // The set numbers every pipeline uses (shared/bindings.h), and the bindless textures as the

@@ -76,6 +76,7 @@ DirectLightingPass::DirectLightingPass(const render::PassResources& resources) :
                                 {shared::kLightBindingDebug, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
                                 {shared::kLightBindingDirect, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages},
                                 {shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
+                                {shared::kLightBindingCompactLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
                             },
                             0, "direct lighting");
   m_set.writeBuffer(shared::kLightBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_reservoirs.handle());
@@ -87,6 +88,8 @@ DirectLightingPass::DirectLightingPass(const render::PassResources& resources) :
   m_tiles = vk::Buffer(ctx, VkDeviceSize(m_tileCapacity) * sizeof(shared::PresampledLight),
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::DeviceLocal, "light tiles");
   m_set.writeBuffer(shared::kLightBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, m_tiles.handle());
+  m_set.writeBuffer(shared::kLightBindingCompactLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    resources.scene.lights().compactRecords().handle());
 
   const std::vector<VkDescriptorSetLayout> layouts = resources.setLayouts(m_set.layout());
   auto rtPipeline = [&](vk::SpirvCode raygen, const char* name) {

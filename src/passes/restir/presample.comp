@@ -1,6 +1,6 @@
 #version 460
 // Light presampling: fills lightTileCount x lightTileSize tile entries with independent draws
-// from the source distribution, each with a copy of its light record (see restir_io.h).
+// from the source distribution, each with a copy of its compact light record (see restir_io.h).
 #define RESTIR_COMPUTE
 #include "passes/restir/restir_common.glsl"
 
@@ -10,8 +10,9 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= pc.lightTileCount * pc.lightTileSize) return;
   Rng rng = rngInit(uvec2(i, 0u), pc.frameIndex, pc.passSeed);
-  uint light = sampleSourceLight(rng);
-  uTiles.entries[i].record = uLights.lights[light];
+  float pdf;
+  uint light = sampleSourceLightWithPdf(rng, pdf);
+  uTiles.entries[i].light = uCompactLights.lights[light];
   uTiles.entries[i].lightIndex = light;
-  uTiles.entries[i].sourcePdf = sourceLightPdf(light);
+  uTiles.entries[i].sourcePdf = pdf;
 }

@@ -20,6 +20,7 @@ layout(set = kSetPass, binding = kLightBindingLighting, rgba32f) uniform writeon
 layout(set = kSetPass, binding = kLightBindingDebug, rgba32f) uniform writeonly image2D uDebug;
 layout(set = kSetPass, binding = kLightBindingDirect, rgba32f) uniform writeonly image2D uDirect;
 layout(set = kSetPass, binding = kLightBindingTiles, scalar) buffer TileBuffer { PresampledLight entries[]; } uTiles;
+layout(set = kSetPass, binding = kLightBindingCompactLights, scalar) readonly buffer CompactLightBuffer { CompactLight lights[]; } uCompactLights;
 
 layout(push_constant, scalar) uniform PushBlock { DirectLightingConstants pc; };
 
@@ -72,13 +73,28 @@ bool similarSurface(GSurface a, float expectedDepth, GSurface b) {
 // the evaluation of a light sample.
 #include "glsl/light_source.glsl"
 
-// pHat_s(y) for the light sample (record l, uv) at surface s: the unshadowed contribution.
+// The light sample (record l, uv) at surface s: the unshadowed contribution.
 LightEval evaluateLightRecord(GSurface s, LightRecord l, vec2 uv) {
   if (!surfaceValid(s)) return noLightEval();
   return evaluateLightAt(s.position, s.geoNormal, s.shading, s.viewDir, l, uv);
 }
 
+// The target pHat_s(y) of light sample (lightIndex, uv) at surface s, with what it needs: the
+// light's compact record (shared/light_packing.h), i.e. its exact geometry, its emission
+// rounded to fp16 and no emissive texture. Every stage that evaluates pHat for resampling
+// weights, W and MIS weights (initial, temporal, spatial, their visibility variants) calls this
+// one function, so they agree on pHat; the contribution f that shade multiplies by W is
+// evaluateLightExact's. It is a valid target: wherever f > 0 (the textured emission > 0 in
+// some channel) the untextured factor is > 0 there, fp16 keeps it > 0, and the geometry is the
+// same, so pHat > 0.
 LightEval evaluateLight(GSurface s, uint lightIndex, vec2 uv) {
+  if (lightIndex >= pc.lightCount) return noLightEval();
+  return evaluateLightRecord(s, compactLightExpand(uCompactLights.lights[lightIndex]), uv);
+}
+
+// The exact contribution f_s(y) (without visibility) of light sample (lightIndex, uv): the full
+// record, emissive texture included. Only shade uses it.
+LightEval evaluateLightExact(GSurface s, uint lightIndex, vec2 uv) {
   if (lightIndex >= pc.lightCount) return noLightEval();
   return evaluateLightRecord(s, uLights.lights[lightIndex], uv);
 }

@@ -3,7 +3,7 @@
 #ifndef RESTIR_DIRECT_LIGHTING_IO_H
 #define RESTIR_DIRECT_LIGHTING_IO_H
 #include "shared/bindings.h"
-#include "shared/lights.h"
+#include "shared/light_packing.h"
 
 RT_BEGIN_NAMESPACE
 
@@ -13,18 +13,20 @@ RT_CONST uint kLightBindingLighting = 1u;    // rgba32f image: the frame's refle
 RT_CONST uint kLightBindingDebug = 2u;       // rgba32f image: x 1 if the chosen light is shadowed, y reservoir M, z reservoir W, w 1 if the reservoir is valid
 RT_CONST uint kLightBindingDirect = 3u;      // rgba32f image: rgb direct lighting of this frame (no emission, not accumulated)
 RT_CONST uint kLightBindingTiles = 4u;       // PresampledLight[lightTileCount * lightTileSize]
+RT_CONST uint kLightBindingCompactLights = 5u;  // CompactLight[lightCount] (render::GpuLights::compactRecords): what pHat reads
 
 // Light presampling (Wyman and Panteleev 2021, "Rearchitecting Spatiotemporal Resampling for
 // Production", sec. 4.1; RTXDI's light tiles): each frame a compute pass draws
 // lightTileCount x lightTileSize lights from the source distribution into small tiles with a
-// copy of each record; initial sampling then draws its candidates uniformly from one tile per
-// 8x8 pixel block, so the light reads are coherent instead of random across a buffer of
-// millions. Every tile entry is an independent draw from the source pdf, so a uniformly chosen
-// entry has that pdf as its marginal and RIS stays unbiased.
+// compact copy of each record (shared/light_packing.h); initial sampling then draws its
+// candidates uniformly from one tile per 8x8 pixel block, so the light reads are coherent
+// instead of random across a buffer of millions. Every tile entry is an independent draw from
+// the source pdf, so a uniformly chosen entry has that pdf as its marginal and RIS stays
+// unbiased. 64 bytes: two aligned 32-byte sectors per candidate.
 struct PresampledLight {
-  LightRecord record;
-  uint lightIndex;  // index in the light buffer (what reservoirs store)
-  float sourcePdf;  // probability of this light under the source distribution
+  CompactLight light;  // the compact record of lightIndex, as in kLightBindingCompactLights
+  uint lightIndex;     // index in the light buffer (what reservoirs store)
+  float sourcePdf;     // probability of this light under the source distribution (the alias table's float)
   uint pad0;
   uint pad1;
 };
