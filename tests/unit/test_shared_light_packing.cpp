@@ -158,7 +158,11 @@ TEST(SharedLightPacking, PackedRecordPlacesTheSamePointAsTheFullRecord) {
   std::vector<LightRecord> lights = punctualAndEnvironment();
   for (float scale : {1.0f, 100.0f, 1e4f})
     for (float size : {1e-4f, 1e-2f, 1.0f, 100.0f})
-      for (int i = 0; i < 200; ++i) lights.push_back(makeTriangle(rng, scale, size));
+      for (int i = 0; i < 200; ++i) {
+        const LightRecord l = makeTriangle(rng, scale, size);
+        if (l.area > 0.0f) lights.push_back(l);  // buildLightList drops the others (fp32 collapses 1e-4 m at 1e4 m)
+      }
+  EXPECT_GT(lights.size(), 2000u);
   for (const LightRecord& l : lights) {
     const LightRecord x = compactLightExpand(compactLightFromRecord(l));
     EXPECT_EQ(lightPointPdf(x, 0.25f), lightPointPdf(l, 0.25f));
