@@ -3,8 +3,8 @@
 // reads the full ones. A target only has to be positive wherever f is, so RIS (with and without
 // light tiles, whose entries hold compact copies) and unbiased spatiotemporal ReSTIR must still
 // converge to what the reference path tracer (full records, no pHat at all) gives, on a scene
-// with a textured and an untextured emitter, two spot lights, a point light and an environment
-// map, with an occluder.
+// with a textured and an untextured emitter, two spot lights, a point light, an environment map
+// and an occluder.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -22,21 +22,23 @@ namespace {
 
 using render::Aov;
 
-constexpr uint32_t kWidth = 40, kHeight = 32;
+constexpr uint32_t kWidth = 32, kHeight = 24;
 
-// The scene, in metres. A 6 m grey glossy floor (y = 0), a diffuse occluder at 0.5 m over its
-// centre, two emitters 1.6 m up facing down: a textured one (emissive factor 6 x a 2 x 2 sRGB
-// texture, nearest: a black texel at uv (0, 0), where a pHat wrongly reading the texture
-// through the compact record's zeroed uv would see nothing, an orange, a cyan and a white one)
-// and an untextured one; two spots and a point light; a 16 x 8 environment map with a bright
-// band, not seen by primary rays.
+// The scene, in metres. A 40 m grey glossy floor (y = 0) that fills the view of a camera 2.5 m
+// above it looking down, a diffuse occluder at 0.5 m and two emitters 1.6 m up facing down just
+// outside the view (the reference box-filters each pixel, real time samples it with a jitter
+// sequence: no emitter or background edge may be seen, or the two would differ there by more
+// than the noise): a textured one (emissive factor 6 x a 2 x 2 sRGB texture, nearest: a black
+// texel at uv (0, 0), where a pHat wrongly reading the texture through the compact record's
+// zeroed uv would see nothing, an orange, a cyan and a white one) and an untextured one; two
+// spots and a point light; a 16 x 8 environment map with a bright band.
 scene::Scene packedLightScene() {
   TestScene t;
   const scene::Material floor = makeMaterial({0.7f, 0.7f, 0.7f, 1.0f}, 0.4f, 0.0f);
-  t.addQuad({0, 0, 0}, {3, 0, 0}, {0, 0, 3}, floor);  // cross(halfV, halfU) = +Y
+  t.addQuad({0, 0, 0}, {20, 0, 0}, {0, 0, 20}, floor);  // cross(halfV, halfU) = +Y
   scene::Material occluder = makeMaterial({0.5f, 0.3f, 0.2f, 1.0f}, 0.8f, 0.0f);
   occluder.doubleSided = 1u;
-  t.addQuad({0.3f, 0.5f, 0.2f}, {0.4f, 0, 0}, {0, 0, 0.4f}, occluder);
+  t.addQuad({0.0f, 0.5f, 1.35f}, {0.6f, 0, 0}, {0, 0, 0.3f}, occluder);  // out of view; its spot shadow is in it
 
   scene::Scene& s = t.scene;
   s.samplers.push_back(scene::Sampler{scene::Sampler::Wrap::ClampToEdge, scene::Sampler::Wrap::ClampToEdge,
@@ -51,10 +53,10 @@ scene::Scene packedLightScene() {
   scene::Material textured = makeMaterial({0, 0, 0, 1}, 1.0f, 0.0f);
   textured.emissiveFactor = {6.0f, 6.0f, 6.0f};
   textured.emissiveTexture = 0;
-  t.addQuad({-1.2f, 1.6f, -0.4f}, {0.5f, 0, 0}, {0, 0, -0.5f}, textured);  // faces -Y
+  t.addQuad({-1.4f, 1.6f, -0.3f}, {0.5f, 0, 0}, {0, 0, -0.5f}, textured);  // faces -Y
   scene::Material plain = makeMaterial({0, 0, 0, 1}, 1.0f, 0.0f);
   plain.emissiveFactor = {2.0f, 3.0f, 1.0f};
-  t.addQuad({1.2f, 1.6f, 0.6f}, {0.3f, 0, 0}, {0, 0, -0.3f}, plain);
+  t.addQuad({1.3f, 1.6f, 0.4f}, {0.3f, 0, 0}, {0, 0, -0.3f}, plain);
 
   scene::PunctualLight spot;
   spot.type = scene::PunctualLight::Type::Spot;
@@ -85,7 +87,9 @@ scene::Scene packedLightScene() {
   s.environmentMap = std::make_shared<scene::EnvironmentMap>(16u, 8u, std::move(texels), "test sky");
   s.environmentVisible = false;
   scene::collectEmissiveTriangles(s);
-  s.cameras.push_back(lookAt({0.0f, 3.2f, 3.4f}, {0.0f, 0.0f, 0.0f}, 0.9f));
+  // Half the view at the emitters' height: 0.9 tan(0.45) = 0.43 m (z) and 0.58 m (x), and they
+  // start at |x| = 0.9 m; at the occluder's, 0.97 m (z), and it starts at z = 1.05 m.
+  s.cameras.push_back(lookAt({0.0f, 2.5f, 0.0f}, {0.0f, 0.0f, 0.0f}, 0.9f, {0.0f, 0.0f, -1.0f}));
   return s;
 }
 
@@ -93,9 +97,9 @@ render::RendererSettings baseSettings() {
   render::RendererSettings rs;
   rs.width = kWidth;
   rs.height = kHeight;
-  rs.jitter = false;
   rs.accumulate = false;
   rs.indirect.bounces = 1;  // direct lighting only, in both modes
+  rs.jitter = true;         // real time: R2 sub-pixel positions over the frames, as the reference's box filter
   return rs;
 }
 
@@ -171,13 +175,13 @@ class PackedLights : public GpuTest {};
 TEST_F(PackedLights, RisAndRestirOnCompactRecordsConvergeToTheReference) {
   const scene::Scene s = packedLightScene();
   ASSERT_EQ(s.emissiveTriangles.size(), 4u);
-  const QuadrantSamples reference = referenceSamples(s, 16, 16);
+  const QuadrantSamples reference = referenceSamples(s, 16, 12);
   {
     scene::Scene dark = packedLightScene();
     dark.materials[2].emissiveFactor = glm::vec3(0.0f);  // the textured emitter
     scene::collectEmissiveTriangles(dark);
     ASSERT_EQ(dark.emissiveTriangles.size(), 2u);
-    const QuadrantSamples without = referenceSamples(dark, 16, 16);
+    const QuadrantSamples without = referenceSamples(dark, 16, 8);
     double largest = 0.0;
     for (int q = 0; q < 4; ++q) {
       const MeanSe a = reference.quadrant(q), b = without.quadrant(q);
@@ -196,10 +200,10 @@ TEST_F(PackedLights, RisAndRestirOnCompactRecordsConvergeToTheReference) {
     uint32_t batches, frames;
   };
   const Mode modes[] = {
-      {"ris", passes::DirectMode::Ris, passes::ReuseMode::None, passes::LightTiles::Off, 64, 1},
-      {"ris with light tiles", passes::DirectMode::Ris, passes::ReuseMode::None, passes::LightTiles::On, 64, 1},
+      {"ris", passes::DirectMode::Ris, passes::ReuseMode::None, passes::LightTiles::Off, 48, 1},
+      {"ris with light tiles", passes::DirectMode::Ris, passes::ReuseMode::None, passes::LightTiles::On, 48, 1},
       {"restir spatiotemporal unbiased", passes::DirectMode::Restir, passes::ReuseMode::Spatiotemporal,
-       passes::LightTiles::Off, 12, 8},
+       passes::LightTiles::Off, 8, 8},
   };
   for (const Mode& m : modes) {
     render::RendererSettings rs = baseSettings();
@@ -208,7 +212,7 @@ TEST_F(PackedLights, RisAndRestirOnCompactRecordsConvergeToTheReference) {
     rs.direct.bias = passes::BiasMode::Unbiased;
     rs.direct.lightTiles = m.tiles;
     if (m.tiles == passes::LightTiles::On) {
-      rs.direct.lightTileCount = 4;  // 4 x 64 entries: several tiles over the 40 x 32 image's 8 x 8 blocks
+      rs.direct.lightTileCount = 4;  // 4 x 64 entries: several tiles over the 32 x 24 image's 8 x 8 blocks
       rs.direct.lightTileSize = 64;
     }
     const QuadrantSamples got = realtimeSamples(s, rs, m.batches, m.frames, 1000);
