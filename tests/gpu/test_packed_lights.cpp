@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
@@ -141,13 +142,20 @@ QuadrantSamples referenceSamples(const scene::Scene& s, uint32_t spp, uint32_t b
   return out;
 }
 
-// Real time: `batches` fresh renderers (independent), each rendering `frames` frames of a still
-// camera; the sample is the mean image of a batch's frames (temporal reuse correlates them).
+// Real time: `batches` batches of `frames` frames of a still camera; the sample is the mean image
+// of a batch's frames. With reuse, each batch is a fresh renderer (temporal reuse correlates a
+// renderer's frames); without it, one renderer's frames are already independent (each draws
+// from its own frame index's random numbers), so the batches share it and skip the pipeline
+// builds.
 QuadrantSamples realtimeSamples(const scene::Scene& s, const render::RendererSettings& rs, uint32_t batches,
                                 uint32_t frames, uint32_t firstFrame) {
   QuadrantSamples out;
+  const bool framesIndependent = rs.direct.reuse == passes::ReuseMode::None;
+  std::optional<render::Renderer> shared;
   for (uint32_t b = 0; b < batches; ++b) {
-    render::Renderer r(gpuContext(), s, rs);
+    std::optional<render::Renderer> fresh;
+    if (!framesIndependent || !shared) (framesIndependent ? shared : fresh).emplace(gpuContext(), s, rs);
+    render::Renderer& r = framesIndependent ? *shared : *fresh;
     render::FrameInput in;
     in.camera = in.prevCamera = s.cameras[0];
     ImageF mean(kWidth, kHeight);
