@@ -75,25 +75,6 @@ RT_FN float temporalAlpha(float historyLength, float minAlpha) {
   return max(minAlpha, 1.0f / max(historyLength, 1.0f));
 }
 
-// Octahedral unit-vector encoding (Cigolle et al. 2014, "A Survey of Efficient Representations
-// for Independent Unit Vectors", JCGT 3(2), Listing 1): n -> [-1, 1]^2 and back. SVGF stores
-// its guide normals so, as two snorm16 (svgf_common.h).
-RT_FN vec2 octWrap(vec2 v) {
-  return (vec2(1.0f) - abs(vec2(v.y, v.x))) * vec2(v.x >= 0.0f ? 1.0f : -1.0f, v.y >= 0.0f ? 1.0f : -1.0f);
-}
-RT_FN vec2 octEncode(vec3 n) {
-  n = n / (abs(n.x) + abs(n.y) + abs(n.z));
-  vec2 p = vec2(n.x, n.y);
-  return n.z >= 0.0f ? p : octWrap(p);
-}
-RT_FN vec3 octDecode(vec2 f) {
-  vec3 n = vec3(f.x, f.y, 1.0f - abs(f.x) - abs(f.y));
-  float t = max(-n.z, 0.0f);
-  n.x += n.x >= 0.0f ? -t : t;
-  n.y += n.y >= 0.0f ? -t : t;
-  return normalize(n);
-}
-
 // Luminance variance from the first and second raw moments, sigma^2 = mu_2 - mu_1^2 (Section
 // 4.2), never negative.
 RT_FN float varianceFromMoments(float mu1, float mu2) { return max(0.0f, mu2 - mu1 * mu1); }

@@ -21,6 +21,7 @@
 #ifndef RESTIR_GBUFFER_PACK_H
 #define RESTIR_GBUFFER_PACK_H
 #include "camera.h"
+#include "octahedral.h"
 
 #ifdef __cplusplus
 #include <glm/gtc/packing.hpp>
@@ -43,26 +44,13 @@ RT_CONST uint kGBufferMaxInstances = 0xFFFFFFu;  // instances a scene may have (
 RT_CONST uint kGBufferMaxMaterials = 0xFFFFu;    // materials a scene may have (index + 1 in 16 bits)
 RT_CONST float kGBufferHalfMax = 65504.0f;       // largest finite half: emission is clamped to it
 
-// ---- Unit vectors: octahedral (Cigolle et al. 2014, JCGT 3(2), Listing 1), snorm16 x 2 ------------
+// ---- Unit vectors: octahedral (shared/octahedral.h), snorm16 x 2 ----------------------------------
 // Largest angular error of the round trip: below 1e-4 rad (6.4e-5 measured; tested).
-RT_FN vec2 gbufferOctWrap(vec2 v) {
-  return (vec2(1.0f) - abs(vec2(v.y, v.x))) * vec2(v.x >= 0.0f ? 1.0f : -1.0f, v.y >= 0.0f ? 1.0f : -1.0f);
-}
 RT_FN uint gbufferPackUnitVector(vec3 n) {
-  float l1 = abs(n.x) + abs(n.y) + abs(n.z);
-  if (!(l1 > 0.0f)) return packSnorm2x16(vec2(0.0f));  // decodes to +z
-  vec3 m = n / l1;
-  vec2 p = vec2(m.x, m.y);
-  return packSnorm2x16(m.z >= 0.0f ? p : gbufferOctWrap(p));
+  if (!(abs(n.x) + abs(n.y) + abs(n.z) > 0.0f)) return packSnorm2x16(vec2(0.0f));  // decodes to +z
+  return packSnorm2x16(octEncode(n));
 }
-RT_FN vec3 gbufferUnpackUnitVector(uint packed) {
-  vec2 f = unpackSnorm2x16(packed);
-  vec3 n = vec3(f.x, f.y, 1.0f - abs(f.x) - abs(f.y));
-  float t = max(-n.z, 0.0f);
-  n.x += n.x >= 0.0f ? -t : t;
-  n.y += n.y >= 0.0f ? -t : t;
-  return normalize(n);
-}
+RT_FN vec3 gbufferUnpackUnitVector(uint packed) { return octDecode(unpackSnorm2x16(packed)); }
 
 // ---- Base colour: linear [0, 1], stored as sqrt(c) in 11/11/10 bits ---------------------------------
 // The square root spends the codes where the eye and the demodulating denoisers need them (dark

@@ -11,6 +11,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "shared/denoise.h"
+#include "shared/octahedral.h"
 
 namespace restir::shared {
 namespace {
