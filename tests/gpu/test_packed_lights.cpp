@@ -151,11 +151,10 @@ QuadrantSamples realtimeSamples(const scene::Scene& s, const render::RendererSet
                                 uint32_t frames, uint32_t firstFrame) {
   QuadrantSamples out;
   const bool framesIndependent = rs.direct.reuse == passes::ReuseMode::None;
-  std::optional<render::Renderer> shared;
+  std::optional<render::Renderer> renderer;
   for (uint32_t b = 0; b < batches; ++b) {
-    std::optional<render::Renderer> fresh;
-    if (!framesIndependent || !shared) (framesIndependent ? shared : fresh).emplace(gpuContext(), s, rs);
-    render::Renderer& r = framesIndependent ? *shared : *fresh;
+    if (!renderer || !framesIndependent) renderer.emplace(gpuContext(), s, rs);
+    render::Renderer& r = *renderer;
     render::FrameInput in;
     in.camera = in.prevCamera = s.cameras[0];
     ImageF mean(kWidth, kHeight);

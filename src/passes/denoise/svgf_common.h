@@ -21,7 +21,7 @@ layout(push_constant, scalar) uniform PushBlock { SvgfConstants pc; };
 // The variance AOV image is a 1 x 1 placeholder unless the caller asked for that AOV: it is
 // written only inside its own size.
 void storeVarianceAov(ivec2 p, vec4 v) {
-  if (all(lessThan(p, imageSize(uVariance)))) imageStore(uVariance, p, v);
+  if (inImage(p, imageSize(uVariance))) imageStore(uVariance, p, v);
 }
 
 // The per-pixel edge-stopping guide: linear depth and shading normal from the G-buffer's surface

@@ -187,8 +187,7 @@ void DirectLightingPass::record(render::FrameContext& frame) {
   const bool keepInitial = boiling || debugInitial;
   // Sized for every frame of these settings at once, so that only a settings change grows it
   // (which drops the history).
-  const uint32_t needed = reservoirSlicesNeeded(temporal, keepInitial, iterations, settings.spatialFeedback);
-  if (needed > m_slices) ensureSlices(needed);
+  ensureSlices(reservoirSlicesNeeded(temporal, keepInitial, iterations, settings.spatialFeedback));
   const uint32_t history = m_historyValid ? m_historySlice : ReservoirSlicePlan::kNone;
   ReservoirSlicePlan plan = planReservoirSlices(history, temporal, keepInitial, iterations, settings.spatialFeedback);
   if (plan.slices > m_slices) {  // a history left by other settings: start without it
@@ -223,7 +222,6 @@ void DirectLightingPass::record(render::FrameContext& frame) {
     m_presample->dispatch(cmd, sets, &c, sizeof(c), (entries + shared::kPresampleGroupSize - 1) / shared::kPresampleGroupSize, 1);
     barrier(cmd);
   }
-
 
   {
     const auto scope = timer.scope(cmd, "initial");
