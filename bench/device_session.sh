@@ -95,7 +95,7 @@ for stage in "$@"; do
       mv "$OUT/quality_${list//,/_}.log" "$OUT/quality_${list//,/_}/" 2>/dev/null
       tail -n 40 "$OUT/quality_${list//,/_}/quality_${list//,/_}.log" >> "$SUMMARY" ;;
     gi)
-      timeout 560 bench/gi_quality.sh --bin "$BIN" --tests .gpu/restir_gpu_tests --size 1920x1080 --out "$OUT/gi" \
+      RESTIR_TEST_VALIDATION=0 timeout 560 bench/gi_quality.sh --bin "$BIN" --tests .gpu/restir_gpu_tests --size 1920x1080 --out "$OUT/gi" \
         > "$OUT/gi.log" 2>&1
       mv "$OUT/gi.log" "$OUT/gi/" 2>/dev/null
       tail -n 20 "$OUT/gi/gi.log" >> "$SUMMARY" ;;

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,10 +22,13 @@
 namespace restir::test {
 
 // The process-wide context, validation on. Tests check that its error count does not grow.
+// RESTIR_TEST_VALIDATION=0 turns the layer off, only for measurements that run a disabled
+// quality test on a machine without it (the GPU machine: bench/gi_quality.sh); the suite never sets it.
 inline vk::Context& gpuContext() {
   static std::unique_ptr<vk::Context> ctx = [] {
     vk::ContextOptions options;
-    options.validation = true;
+    const char* validation = std::getenv("RESTIR_TEST_VALIDATION");
+    options.validation = !(validation && std::string(validation) == "0");
     return std::make_unique<vk::Context>(options);
   }();
   return *ctx;
