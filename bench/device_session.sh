@@ -12,7 +12,8 @@
 #     frame         bench of the full frame: builtin:default with --indirect path / restir-gi,
 #                   with and without SVGF, and many-lights 1M with restir-gi
 #     quality:LIST  bench/quality_bench.sh --scenes LIST at 1920x1080 (--pack)
-#     gi            bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests
+#     gi[:BIAS]     bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests, for --gi-bias
+#                   unbiased and biased (or the one named)
 #     env           DI passes (--indirect off) without an environment, with a constant one and
 #                   with .gpu/env/sky_sun.hdr (tools/make_environment_map.py --size 1024x512)
 #   env: SHARED (default .gpu/shared): the folder holding scenes/ (CornellBox, ManyLightsRoom).
@@ -81,6 +82,7 @@ for stage in "$@"; do
                "default_gi|--scene builtin:default --indirect restir-gi" \
                "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
                "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
+               "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf" \
                "ml1m_gi|--scene builtin:many-lights --lights 1000000 --indirect restir-gi" \
                "small_default|--scene builtin:small-lights"; do
         n=${c%%|*}; args=${c#*|}
@@ -94,11 +96,16 @@ for stage in "$@"; do
         --work /tmp/quality_work > "$OUT/quality_${list//,/_}.log" 2>&1
       mv "$OUT/quality_${list//,/_}.log" "$OUT/quality_${list//,/_}/" 2>/dev/null
       tail -n 40 "$OUT/quality_${list//,/_}/quality_${list//,/_}.log" >> "$SUMMARY" ;;
-    gi)
-      RESTIR_TEST_VALIDATION=0 timeout 560 bench/gi_quality.sh --bin "$BIN" --tests .gpu/restir_gpu_tests --size 1920x1080 --out "$OUT/gi" \
-        > "$OUT/gi.log" 2>&1
-      mv "$OUT/gi.log" "$OUT/gi/" 2>/dev/null
-      tail -n 20 "$OUT/gi/gi.log" >> "$SUMMARY" ;;
+    gi|gi:*)
+      # gi: both --gi-bias modes; gi:biased or gi:unbiased: one.
+      biases=${stage#gi}; biases=${biases#:}; [ -n "$biases" ] || biases="unbiased biased"
+      for b in $biases; do
+        RESTIR_TEST_VALIDATION=0 timeout 280 bench/gi_quality.sh --bin "$BIN" --tests .gpu/restir_gpu_tests --size 1920x1080 \
+          --gi-bias "$b" --out "$OUT/gi_$b" > "$OUT/gi_$b.log" 2>&1
+        mv "$OUT/gi_$b.log" "$OUT/gi_$b/" 2>/dev/null
+        echo "gi-bias $b:" >> "$SUMMARY"
+        tail -n 20 "$OUT/gi_$b/gi_$b.log" >> "$SUMMARY"
+      done ;;
     env)
       # The environment light's cost in the DI passes (#15): the same frame without an
       # environment, with a constant one and with a high-contrast map (tools/make_environment_map.py).

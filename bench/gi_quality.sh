@@ -8,7 +8,8 @@
 # tracing's relMSE falls as 1 / time). docs/quality.md has the lavapipe numbers.
 #
 #   usage: bench/gi_quality.sh [--size WxH] [--ref-frames R] [--warmup W] [--scenes cornell,default]
-#                              [--bin build/restir] [--tests build/tests/restir_gpu_tests] [--out DIR]
+#                              [--gi-bias biased|unbiased] [--bin build/restir]
+#                              [--tests build/tests/restir_gpu_tests] [--out DIR]
 #   defaults: 1920x1080, 128 reference frames, frame 31 measured (32 frames of history), both scenes.
 #   On lavapipe: --size 256x144 (a few minutes a scene). env SHARED: the folder holding scenes/.
 set -euo pipefail
@@ -16,6 +17,7 @@ SIZE=1920x1080
 REF=128
 WARMUP=32
 SCENES=cornell,default
+GI_BIAS=  # empty: the renderer's default
 BIN=build/restir
 TESTS=build/tests/restir_gpu_tests
 OUT=out/gi_quality
@@ -27,6 +29,7 @@ while [ $# -gt 0 ]; do
     --ref-frames) REF=$2; shift 2 ;;
     --warmup) WARMUP=$2; shift 2 ;;
     --scenes) SCENES=$2; shift 2 ;;
+    --gi-bias) GI_BIAS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --tests) TESTS=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
@@ -52,12 +55,15 @@ scene_arg() {
 IFS=, read -r -a LIST <<< "$SCENES"
 for s in "${LIST[@]}"; do
   for mode in path restir-gi; do
-    "$BIN" bench --scene "$(scene_arg "$s")" --width "$W" --height "$H" --indirect "$mode" --frames 100 --warmup 20 \
+    bias=()
+    [ "$mode" = restir-gi ] && [ -n "$GI_BIAS" ] && bias=(--gi-bias "$GI_BIAS")
+    "$BIN" bench --scene "$(scene_arg "$s")" --width "$W" --height "$H" --indirect "$mode" "${bias[@]}" --frames 100 --warmup 20 \
       --json "$OUT/bench_${s}_${mode}.json" > "$OUT/bench_${s}_${mode}.log" 2>&1 || die "bench $s $mode failed (see $OUT)"
   done
 done
 
 # Quality: the GPU test prints one "gi-quality" line per scene and camera.
+[ -n "$GI_BIAS" ] && export RESTIR_GI_QUALITY_BIAS="$GI_BIAS"
 RESTIR_SHARED_DIR="$SHARED" RESTIR_GI_QUALITY_SIZE="$SIZE" RESTIR_GI_QUALITY_REF="$REF" RESTIR_GI_QUALITY_WARMUP="$WARMUP" \
   RESTIR_GI_QUALITY_SCENES="$SCENES" "$TESTS" --gtest_also_run_disabled_tests \
   --gtest_filter='RestirGiQuality.DISABLED_IndirectRelMseAgainstPathTracer' > "$OUT/quality.log" 2>&1 ||

@@ -161,11 +161,15 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
 // of 1 reflection; the reference passes 1). Vertex x_k contributes next-event estimation
 // (paths of k reflections) and the emission its BRDF ray hits (also k reflections, MIS'd), so
 // the last vertex x_N still traces its BRDF ray, for emission only.
-// Russian roulette before continuing from x_k, k >= pc.rrStart, on the path throughput.
+// Russian roulette before continuing from x_k, k >= pc.rrStart, on the path throughput times
+// `rrScale`: the throughput of the vertices before v that this estimate leaves out (1 when v is
+// the primary hit; ReSTIR GI's first-bounce weight at x_v, so that its paths from x_s end where
+// the path tracer's do). Any survival probability keeps the estimate unbiased; this one spends
+// rays where they carry to the pixel.
 // With pc.directMisSource set (the indirect pass, firstCounted = 2), the emission the first
 // BRDF ray finds (paths of 1 reflection) is returned in `oneReflection`, weighted by the power
 // heuristic against the direct pass's light sampling (shade.rgen applies the complement).
-vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneReflection) {
+vec3 pathRadiance(PathVertex v, uint firstCounted, vec3 rrScale, inout Rng rng, out vec3 oneReflection) {
   vec3 radiance = vec3(0.0);
   oneReflection = vec3(0.0);
   bool misDirect = firstCounted == 2u && pc.directMisSource != kInvalidLight;
@@ -173,7 +177,7 @@ vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneRe
   for (uint depth = 1u; depth <= pc.maxBounces; ++depth) {
     if (depth >= firstCounted) radiance += clampContribution(throughput * nextEventEstimate(v, rng));
     if (depth >= pc.rrStart) {
-      float q = russianRouletteSurvival(throughput);
+      float q = russianRouletteSurvival(throughput * rrScale);
       if (rngNext(rng) >= q) break;
       throughput /= q;
     }

@@ -83,6 +83,49 @@ TEST_F(RayCounters, CountsEachPassesRaysExactly) {
   EXPECT_EQ(withPaths.at("gbuffer"), uint64_t(kW) * kH);
 }
 
+// ReSTIR GI's initial pass follows the path tracer's stream: the same first bounce, the same
+// next-event estimates and the Russian roulette on the same path throughput (pathRadiance's
+// rrScale), so with the same seed and frame it traces exactly the rays the indirect pass does.
+// (Before rrScale its roulette after x_s saw the throughput from x_s on and always survived
+// there: 27 % more rays on builtin:default.) The camera looks down inside a closed box, so
+// paths go on until the roulette or the bounce limit ends them.
+TEST_F(RayCounters, GiInitialTracesThePathTracersRays) {
+  TestScene t;
+  const scene::Material white = makeMaterial({0.85f, 0.85f, 0.85f, 1}, 0.7f, 0);
+  t.addQuad({0, 0, 0}, {1, 0, 0}, {0, -1, 0}, white);    // floor
+  t.addQuad({0, 0, 2.5f}, {1, 0, 0}, {0, 1, 0}, white);  // ceiling
+  t.addQuad({1, 0, 1.25f}, {0, 1, 0}, {0, 0, 1.25f}, white);
+  t.addQuad({-1, 0, 1.25f}, {0, 0, 1.25f}, {0, 1, 0}, white);
+  t.addQuad({0, 1, 1.25f}, {0, 0, 1.25f}, {1, 0, 0}, white);
+  t.addQuad({0, -1, 1.25f}, {1, 0, 0}, {0, 0, 1.25f}, white);
+  scene::PunctualLight light;
+  light.position = {0, 0, 2};
+  light.intensity = 5.0f;
+  t.scene.punctualLights.push_back(light);
+  const scene::Camera cam = lookAt({0, 0, 1.5f}, {0, 0, 0}, glm::radians(45.0f));
+  render::RendererSettings rs;
+  rs.width = kW;
+  rs.height = kH;
+  rs.indirect.bounces = 4;
+  rs.indirect.mode = passes::IndirectMode::Path;
+  rs.restirGi.reuse = passes::ReuseMode::None;
+  render::Renderer r(ctx(), t.scene, rs);
+  auto counted = [&]() {
+    r.setRayCounting(true);
+    r.render(stillAt(cam, 7));
+    r.setRayCounting(false);
+    return r.takeRayCounts();
+  };
+  const auto path = counted();
+  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  r.applySettings(rs);
+  const auto gi = counted();
+  const uint64_t surface = path.at("shade");
+  EXPECT_EQ(surface, uint64_t(kW) * kH) << "the floor must fill the image";
+  EXPECT_GT(path.at("indirect"), surface * 4) << "paths must go on past their first bounces for the roulette to matter";
+  EXPECT_EQ(gi.at("gi-initial"), path.at("indirect"));
+}
+
 // `restir bench` reports each tracing pass's rays per frame, and with --trace-limits the bare
 // traces' counters agree with their output images and each pass gets a fraction of its bare trace.
 TEST(RayCounterBench, BenchJsonHasRaysPerFrameAndThroughput) {

@@ -286,7 +286,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // unbiased), next to the raw lighting's. The reference's own relMSE is estimated from its first
 // half (relMSE(half, full) = its error). Environment: RESTIR_GI_QUALITY_SIZE (WxH, default
 // 256x144), RESTIR_GI_QUALITY_REF (frames, default 128), RESTIR_GI_QUALITY_WARMUP (default 32),
-// RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default).
+// RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default), RESTIR_GI_QUALITY_BIAS
+// (biased or unbiased, default the renderer's).
 
 uint32_t envUint(const char* name, uint32_t fallback) {
   const char* v = std::getenv(name);
@@ -305,6 +306,12 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
   const uint32_t refFrames = envUint("RESTIR_GI_QUALITY_REF", 128), warmup = envUint("RESTIR_GI_QUALITY_WARMUP", 32);
   const std::string scenes = std::getenv("RESTIR_GI_QUALITY_SCENES") ? std::getenv("RESTIR_GI_QUALITY_SCENES")
                                                                      : "cornell,default";
+  passes::BiasMode giBias = render::RendererSettings{}.restirGi.bias;
+  if (const char* bias = std::getenv("RESTIR_GI_QUALITY_BIAS")) {
+    ASSERT_TRUE(std::string(bias) == "biased" || std::string(bias) == "unbiased")
+        << "RESTIR_GI_QUALITY_BIAS=" << bias << ": expected biased or unbiased";
+    giBias = std::string(bias) == "biased" ? passes::BiasMode::Biased : passes::BiasMode::Unbiased;
+  }
   for (const std::string name : {"cornell", "default"}) {
     if (scenes.find(name) == std::string::npos) continue;
     scene::Scene s;
@@ -352,6 +359,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       // The measured frame of each mode, with SVGF on (its input, the indirect AOV, is the same).
       rs.direct.mode = passes::DirectMode::Restir;
       rs.denoise.mode = passes::DenoiseMode::Svgf;
+      rs.restirGi.bias = giBias;
       QualityFrame q[2];
       // Frames 0..last of one indirect mode; the renderer is left at the last one.
       const auto renderFrames = [&](render::Renderer& r) {
@@ -382,10 +390,10 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
         q[m].rawRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
       }
       const std::string line = fmt::format(
-          "gi-quality {} {} {}x{} frame {}: indirect relMSE path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
+          "gi-quality {} {} {}x{} frame {} gi-bias {}: indirect relMSE path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
           "lighting raw path {:.4g}, restir-gi {:.4g}; svgf path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
           "reference error {:.3g} ({} frames)",
-          name, moving ? "moving" : "still", W, H, last, q[0].indirectRelMse, q[1].indirectRelMse,
+          name, moving ? "moving" : "still", W, H, last, giBias == passes::BiasMode::Biased ? "biased" : "unbiased", q[0].indirectRelMse, q[1].indirectRelMse,
           q[0].indirectRelMse / q[1].indirectRelMse, q[0].rawRelMse, q[1].rawRelMse, q[0].svgfRelMse,
           q[1].svgfRelMse, q[0].svgfRelMse / q[1].svgfRelMse, refError, refFrames);
       std::cout << line << std::endl;
