@@ -14,6 +14,8 @@
 #     quality:LIST  bench/quality_bench.sh --scenes LIST at 1920x1080 (--pack)
 #     gi[:BIAS]     bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests, for --gi-bias
 #                   unbiased and biased (or the one named)
+#     fv            DI passes with --final-visibility-reuse off / on (many-lights 3.4M, 1M,
+#                   builtin:default, small-lights) and its error in the quality benchmark
 #     env           DI passes (--indirect off) without an environment, with a constant one and
 #                   with .gpu/env/sky_sun.hdr (tools/make_environment_map.py --size 1024x512)
 #   env: SHARED (default .gpu/shared): the folder holding scenes/ (CornellBox, ManyLightsRoom).
@@ -46,6 +48,9 @@ extra = "" if not lim else " | " + " ".join(f"{k} {v['grays_per_s']:.2f} Grays/s
 thr = j["meta"].get("ray_throughput")
 if thr:
     extra += " | " + " ".join(f"{k} {v['grays_per_s']:.2f} Grays/s = {100 * v.get('fraction_of_bare', 0):.0f}% of {v['bare']}" for k, v in thr.items())
+rays = j["meta"].get("rays_per_frame", {})
+if "shade" in rays:
+    extra += f" | shade rays/frame {rays['shade'] / 1e6:.2f} M"
 mem = j["meta"].get("memory", {}).get("frame_resources_bytes")
 mem = f" | frame resources {mem / 2**20:.0f} MiB" if mem else ""
 print(f"{name}: total {j['total_median_ms']:.3f} ms | {parts}{extra}{mem}")
@@ -106,6 +111,23 @@ for stage in "$@"; do
         echo "gi-bias $b:" >> "$SUMMARY"
         tail -n 20 "$OUT/gi_$b/gi_$b.log" >> "$SUMMARY"
       done ;;
+    fv)
+      # Final-visibility reuse (#13): the DI passes with it off and on, and its error in the
+      # quality benchmark next to the default estimator's.
+      mkdir -p "$OUT/fv"
+      for c in "ml3m|--scene builtin:many-lights --lights 3400000" "ml1m|--scene builtin:many-lights --lights 1000000" \
+               "default|--scene builtin:default" "small|--scene builtin:small-lights"; do
+        n=${c%%|*}; args=${c#*|}
+        for fv in off on; do
+          timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet --indirect off \
+            --final-visibility-reuse $fv --json "$OUT/fv/${n}_$fv.json" $args > "$OUT/fv/${n}_$fv.log" 2>&1
+          bench_line "fv $n $fv" "$OUT/fv/${n}_$fv.json"
+        done
+      done
+      timeout 300 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes default,small,ml1m \
+        --estimators ris,restir-spatiotemporal-biased,restir-spatiotemporal-biased-fv --heatmaps none \
+        --out "$OUT/fv/quality" --work /tmp/quality_work_fv > "$OUT/fv/quality.log" 2>&1
+      tail -n 14 "$OUT/fv/quality.log" >> "$SUMMARY" ;;
     env)
       # The environment light's cost in the DI passes (#15): the same frame without an
       # environment, with a constant one and with a high-contrast map (tools/make_environment_map.py).

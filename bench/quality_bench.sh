@@ -18,7 +18,8 @@
 #                         256-frame / 256-spp references, each run under nice
 #     --scenes LIST       comma-separated subset of ml10k ml1m default mlroom small (default all)
 #     --estimators LIST   comma-separated subset (default all): uniform, power, ris,
-#                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased}
+#                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased},
+#                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse)
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)
 #     --moving-frame N    moving camera: the frame of --camera-path orbit measured (default 63)
 #     --ref-frames R      accumulated-RIS references: frames (default 1024)
@@ -133,6 +134,7 @@ ALL_ESTIMATORS=(
   "restir-spatial-unbiased|--direct restir --reuse spatial --bias unbiased"
   "restir-spatiotemporal-biased|--direct restir --reuse spatiotemporal --bias biased"
   "restir-spatiotemporal-unbiased|--direct restir --reuse spatiotemporal --bias unbiased"
+  "restir-spatiotemporal-biased-fv|--direct restir --reuse spatiotemporal --bias biased --final-visibility-reuse"
 )
 selected() {  # id, comma-separated list (or "all")
   [ "$2" = all ] || [[ ",$2," == *",$1,"* ]]

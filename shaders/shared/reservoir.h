@@ -16,12 +16,38 @@ struct Reservoir {
   float wSum;       // sum of resampling weights streamed in
   float M;          // confidence: candidates seen (capped on temporal reuse)
   float W;          // unbiased contribution weight of Y (set by reservoirFinalize)
+  uint visibility;  // what a shadow ray from this pixel towards Y found, and when (kVisibility*)
 };
 
-// Storage form, 20 bytes: uv quantised to 16 bits each; wSum is not stored (it is needed only
-// while candidates stream in: reuse reads M, targetPdf and W), so it unpacks as 0. targetPdf, M
-// and W stay fp32: targetPdf spans more than half floats do (a point light close by), and W and
-// M enter every later weight.
+// Final-visibility reuse (RTXDI's "final visibility"): a reservoir may carry what a shadow ray
+// from its pixel's surface towards its sample Y found, V(Y), and how many frames ago. Initial
+// sampling's visibility reuse knows it for its pick (age 0), shade for the sample it shades;
+// temporal reuse ages it by a frame when it takes last frame's sample; any other change of
+// sample forgets it. Shade skips its shadow ray when V(Y) is known and young enough
+// (DirectLightingSettings::finalVisibilityMaxAge): a biased approximation wherever the
+// shadows moved in between.
+// 4 bits: bit 0 known, bit 1 visible, bits 2-3 the age in frames (0..3).
+RT_CONST uint kVisibilityUnknown = 0u;
+RT_CONST uint kVisibilityMaxAge = 3u;
+RT_FN uint visibilityKnown(bool visible, uint ageFrames) {
+  return 1u | (visible ? 2u : 0u) | (min(ageFrames, kVisibilityMaxAge) << 2u);
+}
+RT_FN bool visibilityIsKnown(uint v) { return (v & 1u) != 0u; }
+RT_FN bool visibilityIsVisible(uint v) { return (v & 2u) != 0u; }
+RT_FN uint visibilityAge(uint v) { return (v >> 2u) & 3u; }
+// One frame older; unknown past maxAge (at most kVisibilityMaxAge).
+RT_FN uint visibilityAged(uint v, uint maxAge) {
+  if (!visibilityIsKnown(v) || visibilityAge(v) + 1u > min(maxAge, kVisibilityMaxAge)) return kVisibilityUnknown;
+  return visibilityKnown(visibilityIsVisible(v), visibilityAge(v) + 1u);
+}
+
+// Storage form, 20 bytes: uv quantised to 16 bits each; the visibility in the light index's top
+// 4 bits (light indices stay below kMaxReservoirLights; an empty reservoir stores kInvalidLight
+// and no visibility); wSum is not stored (it is needed only while candidates stream in: reuse
+// reads M, targetPdf and W), so it unpacks as 0. targetPdf, M and W stay fp32: targetPdf spans
+// more than half floats do (a point light close by), and W and M enter every later weight.
+RT_CONST uint kReservoirLightBits = 28u;
+RT_CONST uint kMaxReservoirLights = 0x0FFFFFFFu;  // light indices 0 .. kMaxReservoirLights - 1
 struct PackedReservoir {
   uint lightIndex;
   uint uv;          // unorm16x2
@@ -38,6 +64,7 @@ RT_FN Reservoir reservoirEmpty() {
   r.wSum = 0.0f;
   r.M = 0.0f;
   r.W = 0.0f;
+  r.visibility = kVisibilityUnknown;
   return r;
 }
 
@@ -56,6 +83,7 @@ RT_FN bool reservoirStream(RT_INOUT(Reservoir) r, uint lightIndex, vec2 uv, floa
     r.lightIndex = lightIndex;
     r.uv = uv;
     r.targetPdf = targetPdf;
+    r.visibility = kVisibilityUnknown;  // a new sample: the caller says what it knows of V(Y)
     return true;
   }
   return false;
@@ -98,7 +126,8 @@ RT_FN vec2 quantizeUnorm16x2(vec2 v) { return unpackUnorm16x2(packUnorm16x2(v));
 
 RT_FN PackedReservoir reservoirPack(Reservoir r) {
   PackedReservoir p;
-  p.lightIndex = r.lightIndex;
+  p.lightIndex = r.lightIndex == kInvalidLight ? kInvalidLight
+                                              : (r.lightIndex & kMaxReservoirLights) | ((r.visibility & 15u) << kReservoirLightBits);
   p.uv = packUnorm16x2(r.uv);
   p.targetPdf = r.targetPdf;
   p.M = r.M;
@@ -110,7 +139,8 @@ RT_FN PackedReservoir reservoirPack(Reservoir r) {
 // must not spread through reuse).
 RT_FN Reservoir reservoirUnpack(PackedReservoir p) {
   Reservoir r;
-  r.lightIndex = p.lightIndex;
+  r.lightIndex = p.lightIndex == kInvalidLight ? kInvalidLight : (p.lightIndex & kMaxReservoirLights);
+  r.visibility = p.lightIndex == kInvalidLight ? kVisibilityUnknown : (p.lightIndex >> kReservoirLightBits);
   r.uv = unpackUnorm16x2(p.uv);
   r.targetPdf = p.targetPdf;
   r.wSum = 0.0f;

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "passes/indirect/indirect_io.h"
 #include "shared/light_packing.h"
+#include "shared/reservoir.h"
 #include "vk/check.h"
 
 namespace restir::render {
@@ -89,6 +90,11 @@ std::vector<uint32_t> buildEmitterLookup(const scene::Scene& scene, const std::v
 
 GpuLights::GpuLights(const vk::Context& ctx, const scene::Scene& scene, const std::vector<uint32_t>& tlasInstances)
     : m_list(scene::buildLightList(scene)), m_ctx(ctx) {
+  if (m_list.lights.size() > shared::kMaxReservoirLights) {
+    throw Error(fmt::format("{}: {} lights; at most {} are supported (reservoirs keep a {}-bit light index)",
+                            scene.source, m_list.lights.size(), shared::kMaxReservoirLights,
+                            shared::kReservoirLightBits));
+  }
   // Buffers need at least one element even when the scene has no lights.
   std::vector<shared::LightRecord> lights = m_list.lights;
   if (lights.empty()) lights.push_back(shared::LightRecord{});

@@ -274,15 +274,16 @@ TEST(SharedReservoir, Unorm16RoundTripsEveryCodeAndQuantizeIsIdempotent) {
   }
 }
 
-// Every stored field survives exactly; wSum, needed only while candidates stream in, is not
-// stored and unpacks as 0.
+// Every stored field survives exactly, the visibility state beside any light index up to the
+// largest; wSum, needed only while candidates stream in, is not stored and unpacks as 0.
 TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
   static_assert(sizeof(PackedReservoir) <= 32);
   EXPECT_EQ(sizeof(PackedReservoir), 20u);
   std::mt19937 gen(5);
   for (int i = 0; i < 10000; ++i) {
     Reservoir r;
-    r.lightIndex = gen() % 100000u;
+    r.lightIndex = i % 3 == 0 ? kMaxReservoirLights - 1u - gen() % 4u : gen() % 100000u;
+    r.visibility = i % 5 == 0 ? kVisibilityUnknown : visibilityKnown(gen() % 2u == 0u, gen() % 4u);
     r.uv = quantizeUnorm16x2(vec2(uniform01(gen), uniform01(gen)));
     r.targetPdf = std::ldexp(uniform01(gen) + 0.5f, int(gen() % 40) - 20);
     r.wSum = std::ldexp(uniform01(gen) + 0.5f, int(gen() % 40) - 20);
@@ -290,6 +291,7 @@ TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
     r.W = std::ldexp(uniform01(gen) + 0.5f, int(gen() % 40) - 20);
     const Reservoir u = reservoirUnpack(reservoirPack(r));
     ASSERT_EQ(u.lightIndex, r.lightIndex);
+    ASSERT_EQ(u.visibility, r.visibility);
     ASSERT_EQ(u.uv, r.uv);
     ASSERT_EQ(u.targetPdf, r.targetPdf);
     ASSERT_EQ(u.wSum, 0.0f);
@@ -299,7 +301,41 @@ TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
   // The empty reservoir survives as empty.
   const Reservoir e = reservoirUnpack(reservoirPack(reservoirEmpty()));
   EXPECT_EQ(e.lightIndex, kInvalidLight);
+  EXPECT_EQ(e.visibility, kVisibilityUnknown);
   EXPECT_EQ(e.W, 0.0f);
+}
+
+// Final-visibility state: known / visible / age round-trip, aging stops at the limit, unknown
+// stays unknown, and a newly streamed sample forgets what was known of the old one.
+TEST(SharedReservoir, VisibilityStateAgesAndIsForgottenWithANewSample) {
+  for (bool visible : {false, true}) {
+    for (uint32_t age = 0; age <= kVisibilityMaxAge; ++age) {
+      const uint32_t v = visibilityKnown(visible, age);
+      EXPECT_TRUE(visibilityIsKnown(v));
+      EXPECT_EQ(visibilityIsVisible(v), visible);
+      EXPECT_EQ(visibilityAge(v), age);
+      EXPECT_LT(v, 16u) << "the state must fit the light index's top 4 bits";
+      for (uint32_t maxAge = 0; maxAge <= kVisibilityMaxAge + 2; ++maxAge) {
+        const uint32_t older = visibilityAged(v, maxAge);
+        if (age + 1 > std::min(maxAge, kVisibilityMaxAge)) {
+          EXPECT_EQ(older, kVisibilityUnknown) << age << " " << maxAge;
+        } else {
+          EXPECT_EQ(older, visibilityKnown(visible, age + 1)) << age << " " << maxAge;
+        }
+      }
+    }
+  }
+  EXPECT_FALSE(visibilityIsKnown(kVisibilityUnknown));
+  EXPECT_EQ(visibilityAged(kVisibilityUnknown, 3), kVisibilityUnknown);
+
+  Reservoir r = reservoirEmpty();
+  ASSERT_TRUE(reservoirStream(r, 3u, vec2(0.25f), 1.0f, 1.0f, 0.0f));
+  r.visibility = visibilityKnown(true, 0);
+  EXPECT_FALSE(reservoirStream(r, 4u, vec2(0.5f), 1.0f, 1.0f, 0.99f)) << "u * wSum >= w keeps the sample";
+  EXPECT_EQ(r.visibility, visibilityKnown(true, 0)) << "a kept sample keeps its visibility";
+  ASSERT_TRUE(reservoirStream(r, 5u, vec2(0.75f), 1.0f, 1.0f, 0.0f));
+  EXPECT_EQ(r.lightIndex, 5u);
+  EXPECT_EQ(r.visibility, kVisibilityUnknown);
 }
 
 TEST(SharedReservoir, UnpackEmptiesReservoirsWithNanInfOrNegativeFields) {
@@ -314,6 +350,7 @@ TEST(SharedReservoir, UnpackEmptiesReservoirsWithNanInfOrNegativeFields) {
       r.wSum = 2.0f;
       r.M = 3.0f;
       r.W = 4.0f;
+      r.visibility = visibilityKnown(true, 1);
       float* f[] = {&r.targetPdf, &r.M, &r.W};  // the stored weights (wSum is not stored)
       *f[field] = b;
       const Reservoir u = reservoirUnpack(reservoirPack(r));

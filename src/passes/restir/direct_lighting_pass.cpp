@@ -132,6 +132,9 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
   c.source = s.sourceDistribution(m_resources.scene.lights().hasPowerTable());
   c.visibilityReuse = s.visibilityReuse && s.mode == DirectMode::Restir ? 1u : 0u;
   c.biasMode = s.bias == BiasMode::Unbiased ? shared::kBiasUnbiased : shared::kBiasBiased;
+  c.finalVisibilityAge = s.finalVisibilityReuse && s.mode == DirectMode::Restir && s.bias == BiasMode::Biased
+                             ? std::min(s.finalVisibilityMaxAge, shared::kVisibilityMaxAge)
+                             : shared::kFinalVisibilityOff;
   c.temporalCap = s.temporalCap;
   c.depthThreshold = s.depthThreshold;
   c.normalThresholdCos = std::cos(glm::radians(s.normalThresholdDegrees));
@@ -273,6 +276,9 @@ void DirectLightingPass::record(render::FrameContext& frame) {
     const auto scope = timer.scope(cmd, "shade");
     c.passSeed = shared::kSeedShade;
     c.inputSlice = plan.shade;
+    // Where shade keeps the visibility it learns: next frame's history (none without temporal reuse).
+    c.historySlice = plan.nextHistory;
+    if (plan.nextHistory == ReservoirSlicePlan::kNone) c.finalVisibilityAge = shared::kFinalVisibilityOff;
     m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
   }
 

@@ -52,6 +52,12 @@ struct DirectLightingSettings {
   BiasMode bias = BiasMode::Biased;
   uint32_t candidates = 32;                 // M of initial sampling
   bool visibilityReuse = true;              // shadow ray on the initial pick (restir only)
+  // Final-visibility reuse (RTXDI): shade skips its shadow ray where the final sample's
+  // visibility is known from this frame's initial ray or a shadow ray of the last
+  // finalVisibilityMaxAge frames (shared/reservoir.h). Biased mode only: an approximation where
+  // shadows move.
+  bool finalVisibilityReuse = false;
+  uint32_t finalVisibilityMaxAge = 3;       // frames, at most shared::kVisibilityMaxAge
   float temporalCap = 20.0f;                // history M <= temporalCap x current M
   float depthThreshold = 0.1f;              // relative depth difference for reuse (0.1 = 10 %)
   float normalThresholdDegrees = 25.0f;     // normal difference for reuse
@@ -105,6 +111,10 @@ struct DirectLightingSettings {
       settings::Choices<BiasMode>(kBiasModeChoices));
     v(candidates, {"candidates", "Initial RIS candidates per pixel (M)"}, Range<uint32_t>{1, 1024});
     v(visibilityReuse, {"visibility-reuse", "Shadow ray on the initial pick, occluded picks get W = 0 (restir only)"});
+    v(finalVisibilityReuse, {"final-visibility-reuse", "Shade reuses the final sample's visibility when the initial "
+                                                       "ray or a recent frame's shadow ray found it (biased mode only)"});
+    v(finalVisibilityMaxAge, {"final-visibility-age", "Final-visibility reuse: oldest visibility reused", "frames"},
+      Range<uint32_t>{0, 3});
     v(temporalCap, {"temporal-cap", "History M is capped at this times the current M", "x M"}, Range<float>{0.0f, 1e6f});
     v(depthThreshold, {"depth-threshold", "Reuse: maximum relative depth difference (0.1 = 10 %)"},
       Range<float>{0.0f, 1e6f});

@@ -53,6 +53,7 @@ RT_CONST uint kTemporalMisBalance = 1u;     // two-input balance heuristic of th
 RT_CONST uint kNeighborPatternRandom = 0u;  // k independent uniform points in the disk
 RT_CONST uint kNeighborPatternSpiral = 1u;  // golden-angle spiral, rotated per pixel and frame (resampling.h)
 
+RT_CONST uint kFinalVisibilityOff = 0xFFFFFFFFu;
 RT_CONST uint kComputeGroupSize = 8u;  // 8x8 threads per group in the compute stages
 RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors and disocclusionNeighbors
 RT_CONST uint kBoilingFilterGroupSize = 16u;  // 16x16 pixels share one mean weight in the boiling filter
@@ -91,6 +92,9 @@ struct DirectLightingConstants {
   float neighborConfidence; // spatial: factor (0, 1] on each neighbour's confidence c_i in the MIS weights
                             // where the canonical reservoir has temporal history (M > candidates)
   uint initialSlice;        // the slice initial sampling wrote this frame (boiling filter, shade's debug AOV)
+  uint finalVisibilityAge;  // temporal, shade: final-visibility reuse of visibility up to this many frames old
+                            // (shared/reservoir.h); kFinalVisibilityOff: shade always traces. Shade writes what
+                            // it learns into historySlice (next frame's history) when that holds its sample.
 };
 
 RT_END_NAMESPACE

@@ -86,11 +86,12 @@ void temporalReuse(ivec2 pixel) {
   float cCur = cur.M, cPrev = havePrev ? prev.M : 0.0;
 
   Reservoir result = reservoirEmpty();
+  int pick = 0;  // 1: this frame's sample, 2: last frame's
   if (pc.biasMode != kBiasUnbiased && pc.temporalMis == kTemporalMisConfidence) {
     // 1/M: w_i = (c_i / (c_cur + c_prev)) pHat_q(y_i) W_i.
     float invC = 1.0 / max(cCur + cPrev, 1e-30);
-    reservoirStreamInput(result, cur, cCur * invC, ownTarget(cur), rngNext(rng));
-    if (havePrev) reservoirStreamInput(result, prev, cPrev * invC, unshadowedTarget(s, prev.lightIndex, prev.uv), rngNext(rng));
+    if (reservoirStreamInput(result, cur, cCur * invC, ownTarget(cur), rngNext(rng))) pick = 1;
+    if (havePrev && reservoirStreamInput(result, prev, cPrev * invC, unshadowedTarget(s, prev.lightIndex, prev.uv), rngNext(rng))) pick = 2;
   } else {
     // Each sample's target in each domain. The canonical sample's own value is its cached
     // pHat (visible where targets include visibility, since W > 0); the history's is its cached
@@ -101,9 +102,13 @@ void temporalReuse(ivec2 pixel) {
     float prevThere = havePrev ? ownTarget(prev) : 0.0;
     float mCur = pairwiseCanonicalStart(cPrev) + pairwiseCanonicalTerm(cPrev, cPrev, curThere, cCur, curHere);
     float mPrev = pairwiseNeighborWeight(cPrev, cPrev, prevThere, cCur, prevHere);
-    reservoirStreamInput(result, cur, mCur, curHere, rngNext(rng));
-    if (havePrev) reservoirStreamInput(result, prev, mPrev, prevHere, rngNext(rng));
+    if (reservoirStreamInput(result, cur, mCur, curHere, rngNext(rng))) pick = 1;
+    if (havePrev && reservoirStreamInput(result, prev, mPrev, prevHere, rngNext(rng))) pick = 2;
   }
+  // The pick's known visibility (final-visibility reuse, shared/reservoir.h): this frame's own
+  // as it is, last frame's one frame older (seen from last frame's surface point).
+  if (pick == 1) result.visibility = cur.visibility;
+  if (pick == 2) result.visibility = visibilityAged(prev.visibility, pc.finalVisibilityAge);
   result.M = cCur + cPrev;
   reservoirFinalize(result, 1.0);
   storeReservoir(pc.outputSlice, pixel, result);
@@ -179,7 +184,10 @@ void spatialReuse(ivec2 pixel) {
     float mi = pairwiseNeighborWeight(usedM[j], cNeighbors, nThere, cur.M, nHere);
     if (reservoirStreamInput(result, r, mi, nHere, rngNext(rng))) neighborChosen = true;
   }
-  if (reservoirStreamInput(result, cur, mCanonical, curHere, rngNext(rng))) neighborChosen = false;
+  if (reservoirStreamInput(result, cur, mCanonical, curHere, rngNext(rng))) {
+    neighborChosen = false;
+    result.visibility = cur.visibility;  // a neighbour's pick leaves it unknown (reservoirStream)
+  }
   result.M = cur.M + cNeighbors / neighborFactor;
   reservoirFinalize(result, 1.0);
   if (neighborChosen) keepOwnSupport(result, s);
