@@ -80,6 +80,15 @@ TEST_F(FinalVisibility, StillSceneKeepsTheImageWithFewerShadowRays) {
   ASSERT_GT(off.shadeRays, 0u);
   EXPECT_LT(double(on.shadeRays), 0.7 * double(off.shadeRays)) << on.shadeRays << " of " << off.shadeRays;
 
+  // Without reuse the final sample is the initial pick, whose ray shade would repeat: none is traced.
+  render::RendererSettings noReuse = rs;
+  noReuse.direct.reuse = passes::ReuseMode::None;
+  const FrameRun risOff = render(s, noReuse, false, 3, 3, 2, nullptr);
+  const FrameRun risOn = render(s, noReuse, true, 3, 3, 2, nullptr);
+  ASSERT_GT(risOff.shadeRays, 0u);
+  EXPECT_EQ(risOn.shadeRays, 0u);
+  EXPECT_EQ(maxAbsDifference(risOn.direct, risOff.direct), 0.0);
+
   // Unbiased mode never reuses it: its estimate needs the final ray.
   rs.direct.bias = passes::BiasMode::Unbiased;
   const FrameRun unbiasedOff = render(s, rs, false, 3, 6, 3, nullptr);

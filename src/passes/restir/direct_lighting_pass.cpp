@@ -276,9 +276,10 @@ void DirectLightingPass::record(render::FrameContext& frame) {
     const auto scope = timer.scope(cmd, "shade");
     c.passSeed = shared::kSeedShade;
     c.inputSlice = plan.shade;
-    // Where shade keeps the visibility it learns: next frame's history (none without temporal reuse).
+    // Where shade keeps the visibility it learns: next frame's history (kNoReservoirSlice without
+    // temporal reuse: then only this frame's initial ray is reused).
+    static_assert(ReservoirSlicePlan::kNone == shared::kNoReservoirSlice);
     c.historySlice = plan.nextHistory;
-    if (plan.nextHistory == ReservoirSlicePlan::kNone) c.finalVisibilityAge = shared::kFinalVisibilityOff;
     m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
   }
 

@@ -54,6 +54,7 @@ RT_CONST uint kNeighborPatternRandom = 0u;  // k independent uniform points in t
 RT_CONST uint kNeighborPatternSpiral = 1u;  // golden-angle spiral, rotated per pixel and frame (resampling.h)
 
 RT_CONST uint kFinalVisibilityOff = 0xFFFFFFFFu;
+RT_CONST uint kNoReservoirSlice = 0xFFFFFFFFu;  // a slice index that names none (ReservoirSlicePlan::kNone)
 RT_CONST uint kComputeGroupSize = 8u;  // 8x8 threads per group in the compute stages
 RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors and disocclusionNeighbors
 RT_CONST uint kBoilingFilterGroupSize = 16u;  // 16x16 pixels share one mean weight in the boiling filter
@@ -94,7 +95,8 @@ struct DirectLightingConstants {
   uint initialSlice;        // the slice initial sampling wrote this frame (boiling filter, shade's debug AOV)
   uint finalVisibilityAge;  // temporal, shade: final-visibility reuse of visibility up to this many frames old
                             // (shared/reservoir.h); kFinalVisibilityOff: shade always traces. Shade writes what
-                            // it learns into historySlice (next frame's history) when that holds its sample.
+                            // it learns into historySlice (next frame's history, or kNoReservoirSlice) when
+                            // that holds its sample.
 };
 
 RT_END_NAMESPACE
