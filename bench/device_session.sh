@@ -15,7 +15,8 @@
 #     gi[:BIAS]     bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests, for --gi-bias
 #                   unbiased and biased (or the one named)
 #     fv            DI passes with --final-visibility-reuse off / on (many-lights 3.4M, 1M,
-#                   builtin:default, small-lights) and its error in the quality benchmark
+#                   builtin:default, small-lights) and its error in the quality benchmark;
+#                   fv:bench: only the many-lights passes
 #     env           DI passes (--indirect off) without an environment, with a constant one and
 #                   with .gpu/env/sky_sun.hdr (tools/make_environment_map.py --size 1024x512)
 #   env: SHARED (default .gpu/shared): the folder holding scenes/ (CornellBox, ManyLightsRoom).
@@ -111,12 +112,13 @@ for stage in "$@"; do
         echo "gi-bias $b:" >> "$SUMMARY"
         tail -n 20 "$OUT/gi_$b/gi_$b.log" >> "$SUMMARY"
       done ;;
-    fv)
-      # Final-visibility reuse (#13): the DI passes with it off and on, and its error in the
-      # quality benchmark next to the default estimator's.
+    fv|fv:bench)
+      # Final-visibility reuse (#13): the DI passes with it off and on, and (fv, not fv:bench) its
+      # error in the quality benchmark next to the default estimator's.
       mkdir -p "$OUT/fv"
-      for c in "ml3m|--scene builtin:many-lights --lights 3400000" "ml1m|--scene builtin:many-lights --lights 1000000" \
-               "default|--scene builtin:default" "small|--scene builtin:small-lights"; do
+      scenes=("ml3m|--scene builtin:many-lights --lights 3400000" "ml1m|--scene builtin:many-lights --lights 1000000")
+      [ "$stage" = fv ] && scenes+=("default|--scene builtin:default" "small|--scene builtin:small-lights")
+      for c in "${scenes[@]}"; do
         n=${c%%|*}; args=${c#*|}
         for fv in off on; do
           timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet --indirect off \
@@ -124,10 +126,12 @@ for stage in "$@"; do
           bench_line "fv $n $fv" "$OUT/fv/${n}_$fv.json"
         done
       done
-      timeout 300 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes default,small,ml1m \
-        --estimators ris,restir-spatiotemporal-biased,restir-spatiotemporal-biased-fv --heatmaps none \
-        --out "$OUT/fv/quality" --work /tmp/quality_work_fv > "$OUT/fv/quality.log" 2>&1
-      tail -n 14 "$OUT/fv/quality.log" >> "$SUMMARY" ;;
+      if [ "$stage" = fv ]; then
+        timeout 300 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes default,small,ml1m \
+          --estimators ris,restir-spatiotemporal-biased,restir-spatiotemporal-biased-fv --heatmaps none \
+          --out "$OUT/fv/quality" --work /tmp/quality_work_fv > "$OUT/fv/quality.log" 2>&1
+        tail -n 14 "$OUT/fv/quality.log" >> "$SUMMARY"
+      fi ;;
     env)
       # The environment light's cost in the DI passes (#15): the same frame without an
       # environment, with a constant one and with a high-contrast map (tools/make_environment_map.py).
