@@ -17,6 +17,8 @@
 #     fv            DI passes with --final-visibility-reuse off / on (many-lights 3.4M, 1M,
 #                   builtin:default, small-lights) and its error in the quality benchmark;
 #                   fv:bench: only the many-lights passes
+#     mini          few runs: final-visibility reuse at 3.4M lights, builtin:default with path
+#                   and ReSTIR GI (unbiased, biased), with SVGF
 #     env           DI passes (--indirect off) without an environment, with a constant one and
 #                   with .gpu/env/sky_sun.hdr (tools/make_environment_map.py --size 1024x512)
 #   env: SHARED (default .gpu/shared): the folder holding scenes/ (CornellBox, ManyLightsRoom).
@@ -132,6 +134,21 @@ for stage in "$@"; do
           --out "$OUT/fv/quality" --work /tmp/quality_work_fv > "$OUT/fv/quality.log" 2>&1
         tail -n 14 "$OUT/fv/quality.log" >> "$SUMMARY"
       fi ;;
+    mini)
+      # The few runs that answer this session's open questions when little device time is left:
+      # final-visibility reuse at 3.4M lights, and the default frame with path, unbiased and
+      # biased ReSTIR GI (100 frames each).
+      mkdir -p "$OUT/mini"
+      for c in "ml3m_fv_off|--scene builtin:many-lights --lights 3400000 --indirect off" \
+               "ml3m_fv_on|--scene builtin:many-lights --lights 3400000 --indirect off --final-visibility-reuse" \
+               "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
+               "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
+               "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf"; do
+        n=${c%%|*}; args=${c#*|}
+        timeout 60 "$BIN" bench --width 1920 --height 1080 --frames 100 --warmup 20 --quiet \
+          --json "$OUT/mini/$n.json" $args > "$OUT/mini/$n.log" 2>&1
+        bench_line "mini $n" "$OUT/mini/$n.json"
+      done ;;
     env)
       # The environment light's cost in the DI passes (#15): the same frame without an
       # environment, with a constant one and with a high-contrast map (tools/make_environment_map.py).
