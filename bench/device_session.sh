@@ -30,7 +30,7 @@ SHARED=${SHARED:-$PWD/.gpu/shared}
 export RESTIR_SHARED_DIR=$SHARED SHARED
 mkdir -p "$OUT"
 . bench/device_env.sh
-BIN=.gpu/restir-headless
+BIN=${BIN:-.gpu/restir-headless}  # the binary under test (env BIN overrides, for a dry run)
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader > "$OUT/gpu.txt" 2>&1 || true
 git rev-parse --short HEAD > "$OUT/commit.txt" 2>/dev/null || true
 SUMMARY="$OUT/summary.txt"
@@ -60,6 +60,21 @@ print(f"{name}: total {j['total_median_ms']:.3f} ms | {parts}{extra}{mem}")
 PY
 }
 
+# bench_runs STAGE LIMIT_S FRAMES "name|restir bench arguments"...: one 1920x1080 `restir bench`
+# per entry (20 warm-up frames, each under LIMIT_S), its JSON and log in $OUT/STAGE, and a
+# summary line.
+bench_runs() {
+  local stage=$1 limit=$2 frames=$3 c n args
+  shift 3
+  mkdir -p "$OUT/$stage"
+  for c in "$@"; do
+    n=${c%%|*}; args=${c#*|}
+    timeout "$limit" "$BIN" bench --width 1920 --height 1080 --frames "$frames" --warmup 20 --quiet \
+      --json "$OUT/$stage/$n.json" $args > "$OUT/$stage/$n.log" 2>&1
+    bench_line "$stage $n" "$OUT/$stage/$n.json"
+  done
+}
+
 mkdir -p "$FINAL"
 pack() {
   for d in "$OUT"/*/; do
@@ -76,28 +91,17 @@ for stage in "$@"; do
       OUT="$OUT/ab" FRAMES=100 timeout 300 bench/device_ab.sh .gpu/restir-before "$BIN" > "$OUT/ab/table.txt" 2>&1
       cat "$OUT/ab/table.txt" >> "$SUMMARY" ;;
     limits)
-      mkdir -p "$OUT/limits"
-      for c in "default|--scene builtin:default" "ml1m|--scene builtin:many-lights --lights 1000000" \
-               "ml3m|--scene builtin:many-lights --lights 3400000"; do
-        n=${c%%|*}; args=${c#*|}
-        timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 100 --warmup 20 --trace-limits --quiet \
-          --json "$OUT/limits/$n.json" $args > "$OUT/limits/$n.log" 2>&1
-        bench_line "limits $n" "$OUT/limits/$n.json"
-      done ;;
+      bench_runs limits 120 100 "default|--trace-limits --scene builtin:default" \
+        "ml1m|--trace-limits --scene builtin:many-lights --lights 1000000" \
+        "ml3m|--trace-limits --scene builtin:many-lights --lights 3400000" ;;
     frame)
-      mkdir -p "$OUT/frame"
-      for c in "default_path|--scene builtin:default --indirect path" \
-               "default_gi|--scene builtin:default --indirect restir-gi" \
-               "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
-               "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
-               "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf" \
-               "ml1m_gi|--scene builtin:many-lights --lights 1000000 --indirect restir-gi" \
-               "small_default|--scene builtin:small-lights"; do
-        n=${c%%|*}; args=${c#*|}
-        timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet \
-          --json "$OUT/frame/$n.json" $args > "$OUT/frame/$n.log" 2>&1
-        bench_line "frame $n" "$OUT/frame/$n.json"
-      done ;;
+      bench_runs frame 120 200 "default_path|--scene builtin:default --indirect path" \
+        "default_gi|--scene builtin:default --indirect restir-gi" \
+        "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
+        "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
+        "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf" \
+        "ml1m_gi|--scene builtin:many-lights --lights 1000000 --indirect restir-gi" \
+        "small_default|--scene builtin:small-lights" ;;
     quality:*)
       list=${stage#quality:}
       timeout 560 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes "$list" --out "$OUT/quality_${list//,/_}" \
@@ -117,17 +121,13 @@ for stage in "$@"; do
     fv|fv:bench)
       # Final-visibility reuse (#13): the DI passes with it off and on, and (fv, not fv:bench) its
       # error in the quality benchmark next to the default estimator's.
-      mkdir -p "$OUT/fv"
+      runs=()
       scenes=("ml3m|--scene builtin:many-lights --lights 3400000" "ml1m|--scene builtin:many-lights --lights 1000000")
       [ "$stage" = fv ] && scenes+=("default|--scene builtin:default" "small|--scene builtin:small-lights")
       for c in "${scenes[@]}"; do
-        n=${c%%|*}; args=${c#*|}
-        for fv in off on; do
-          timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet --indirect off \
-            --final-visibility-reuse $fv --json "$OUT/fv/${n}_$fv.json" $args > "$OUT/fv/${n}_$fv.log" 2>&1
-          bench_line "fv $n $fv" "$OUT/fv/${n}_$fv.json"
-        done
+        for fv in off on; do runs+=("${c%%|*}_$fv|--indirect off --final-visibility-reuse $fv ${c#*|}"); done
       done
+      bench_runs fv 120 200 "${runs[@]}"
       if [ "$stage" = fv ]; then
         timeout 300 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes default,small,ml1m \
           --estimators ris,restir-spatiotemporal-biased,restir-spatiotemporal-biased-fv --heatmaps none \
@@ -138,29 +138,18 @@ for stage in "$@"; do
       # The few runs that answer this session's open questions when little device time is left:
       # final-visibility reuse at 3.4M lights, and the default frame with path, unbiased and
       # biased ReSTIR GI (100 frames each).
-      mkdir -p "$OUT/mini"
-      for c in "ml3m_fv_off|--scene builtin:many-lights --lights 3400000 --indirect off" \
-               "ml3m_fv_on|--scene builtin:many-lights --lights 3400000 --indirect off --final-visibility-reuse" \
-               "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
-               "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
-               "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf"; do
-        n=${c%%|*}; args=${c#*|}
-        timeout 60 "$BIN" bench --width 1920 --height 1080 --frames 100 --warmup 20 --quiet \
-          --json "$OUT/mini/$n.json" $args > "$OUT/mini/$n.log" 2>&1
-        bench_line "mini $n" "$OUT/mini/$n.json"
-      done ;;
+      bench_runs mini 60 100 "ml3m_fv_off|--scene builtin:many-lights --lights 3400000 --indirect off" \
+        "ml3m_fv_on|--scene builtin:many-lights --lights 3400000 --indirect off --final-visibility-reuse" \
+        "default_path_svgf|--scene builtin:default --indirect path --denoise svgf" \
+        "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
+        "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf" ;;
     env)
       # The environment light's cost in the DI passes (#15): the same frame without an
       # environment, with a constant one and with a high-contrast map (tools/make_environment_map.py).
-      mkdir -p "$OUT/env"
-      for c in "none|" "constant|--environment 0.5" "map|--environment .gpu/env/sky_sun.hdr" \
-               "ml1m_none|--scene builtin:many-lights --lights 1000000" \
-               "ml1m_map|--scene builtin:many-lights --lights 1000000 --environment .gpu/env/sky_sun.hdr"; do
-        n=${c%%|*}; args=${c#*|}
-        timeout 120 "$BIN" bench --width 1920 --height 1080 --frames 200 --warmup 20 --quiet --indirect off \
-          --json "$OUT/env/$n.json" $args > "$OUT/env/$n.log" 2>&1
-        bench_line "env $n" "$OUT/env/$n.json"
-      done ;;
+      bench_runs env 120 200 "none|--indirect off" "constant|--indirect off --environment 0.5" \
+        "map|--indirect off --environment .gpu/env/sky_sun.hdr" \
+        "ml1m_none|--indirect off --scene builtin:many-lights --lights 1000000" \
+        "ml1m_map|--indirect off --scene builtin:many-lights --lights 1000000 --environment .gpu/env/sky_sun.hdr" ;;
     *) echo "unknown stage $stage" >> "$SUMMARY" ;;
   esac
   pack  # after every stage: a call killed at its time limit still returns the finished stages
