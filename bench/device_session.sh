@@ -107,7 +107,7 @@ for stage in "$@"; do
       timeout 560 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes "$list" --out "$OUT/quality_${list//,/_}" \
         --work /tmp/quality_work > "$OUT/quality_${list//,/_}.log" 2>&1
       mv "$OUT/quality_${list//,/_}.log" "$OUT/quality_${list//,/_}/" 2>/dev/null
-      tail -n 40 "$OUT/quality_${list//,/_}/quality_${list//,/_}.log" >> "$SUMMARY" ;;
+      tail -n 64 "$OUT/quality_${list//,/_}/quality_${list//,/_}.log" >> "$SUMMARY" ;;
     gi|gi:*)
       # gi: both --gi-bias modes; gi:biased or gi:unbiased: one.
       biases=${stage#gi}; biases=${biases#:}; [ -n "$biases" ] || biases="unbiased biased"

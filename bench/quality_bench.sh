@@ -19,7 +19,8 @@
 #     --scenes LIST       comma-separated subset of ml10k ml1m default mlroom small (default all)
 #     --estimators LIST   comma-separated subset (default all): uniform, power, ris,
 #                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased},
-#                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse)
+#                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse),
+#                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2)
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)
 #     --moving-frame N    moving camera: the frame of --camera-path orbit measured (default 63)
 #     --ref-frames R      accumulated-RIS references: frames (default 1024)
@@ -135,6 +136,7 @@ ALL_ESTIMATORS=(
   "restir-spatiotemporal-biased|--direct restir --reuse spatiotemporal --bias biased"
   "restir-spatiotemporal-unbiased|--direct restir --reuse spatiotemporal --bias unbiased"
   "restir-spatiotemporal-biased-fv|--direct restir --reuse spatiotemporal --bias biased --final-visibility-reuse"
+  "restir-spatiotemporal-biased-boil|--direct restir --reuse spatiotemporal --bias biased --boiling-filter 0.2"
 )
 selected() {  # id, comma-separated list (or "all")
   [ "$2" = all ] || [[ ",$2," == *",$1,"* ]]
