@@ -20,7 +20,8 @@
 #     --estimators LIST   comma-separated subset (default all): uniform, power, ris,
 #                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased},
 #                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse),
-#                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2)
+#                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2),
+#                         restir-spatiotemporal-biased-feedback (with --spatial-feedback)
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)
 #     --moving-frame N    moving camera: the frame of --camera-path orbit measured (default 63)
 #     --ref-frames R      accumulated-RIS references: frames (default 1024)
@@ -137,6 +138,7 @@ ALL_ESTIMATORS=(
   "restir-spatiotemporal-unbiased|--direct restir --reuse spatiotemporal --bias unbiased"
   "restir-spatiotemporal-biased-fv|--direct restir --reuse spatiotemporal --bias biased --final-visibility-reuse"
   "restir-spatiotemporal-biased-boil|--direct restir --reuse spatiotemporal --bias biased --boiling-filter 0.2"
+  "restir-spatiotemporal-biased-feedback|--direct restir --reuse spatiotemporal --bias biased --spatial-feedback"
 )
 selected() {  # id, comma-separated list (or "all")
   [ "$2" = all ] || [[ ",$2," == *",$1,"* ]]

@@ -33,6 +33,7 @@ ESTIMATOR_ORDER = [
     "restir-spatial-biased", "restir-spatial-unbiased",
     "restir-spatiotemporal-biased", "restir-spatiotemporal-unbiased",
     "restir-spatiotemporal-biased-fv", "restir-spatiotemporal-biased-boil",
+    "restir-spatiotemporal-biased-feedback",
 ]
 
 
@@ -152,11 +153,11 @@ def main():
     print(lines[0])
     if cpu:
         print(lines[1])
-    print(f"{'scene':16s} {'estimator':34s} {'still':>9s} {'moving':>9s} {'worst1%':>7s} {'ms':>9s} {'eff/RIS':>8s} {'mean':>6s}")
+    print(f"{'scene':16s} {'estimator':37s} {'still':>9s} {'moving':>9s} {'worst1%':>7s} {'ms':>9s} {'eff/RIS':>8s} {'mean':>6s}")
     for sid, scene in results["scenes"].items():
         for eid, e in scene["estimators"].items():
             s, m = e["still"], e["moving"]
-            print(f"{scene['name']:16s} {eid:34s} {fmt(s['rel_mse']):>9s} {fmt(m['rel_mse']) if m else '-':>9s} "
+            print(f"{scene['name']:16s} {eid:37s} {fmt(s['rel_mse']):>9s} {fmt(m['rel_mse']) if m else '-':>9s} "
                   f"{fmt(s['worst_1pct_share'], 2):>7s} {fmt(e['ms']):>9s} {fmt(e['efficiency_vs_ris']):>8s} "
                   f"{fmt(s['mean_ratio'], 3):>6s}")
         print(f"{scene['name']:16s} reference ({scene.get('reference_kind')}): own relMSE {fmt(scene.get('reference_error'))}")
