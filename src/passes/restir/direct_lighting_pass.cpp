@@ -278,7 +278,6 @@ void DirectLightingPass::record(render::FrameContext& frame) {
     c.inputSlice = plan.shade;
     // Where shade keeps the visibility it learns: next frame's history (kNoReservoirSlice without
     // temporal reuse: then only this frame's initial ray is reused).
-    static_assert(ReservoirSlicePlan::kNone == shared::kNoReservoirSlice);
     c.historySlice = plan.nextHistory;
     m_shade->trace(cmd, sets, &c, sizeof(c), w, h);
   }

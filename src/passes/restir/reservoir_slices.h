@@ -16,10 +16,12 @@
 #include <array>
 #include <cstdint>
 
+#include "passes/restir/restir_io.h"
+
 namespace restir::passes {
 
 struct ReservoirSlicePlan {
-  static constexpr uint32_t kNone = 0xFFFFFFFFu;
+  static constexpr uint32_t kNone = shared::kNoReservoirSlice;  // no slice (also what the shaders test for)
   static constexpr uint32_t kMaxSpatialIterations = 8;  // DirectLightingSettings::kMaxSpatialIterations
   uint32_t initial = 0;                                 // initial sampling's output
   uint32_t temporal = kNone;                            // temporal reuse's output (and the boiling filter's, in place)
