@@ -11,7 +11,9 @@
 #     limits        bench --trace-limits on builtin:default and many-lights 1M / 3.4M
 #     frame         bench of the full frame: builtin:default with --indirect path / restir-gi,
 #                   with and without SVGF, and many-lights 1M with restir-gi
-#     quality:LIST  bench/quality_bench.sh --scenes LIST at 1920x1080 (--pack)
+#     quality:LIST  bench/quality_bench.sh --scenes LIST at 1920x1080; env QUALITY_ESTIMATORS (default
+#                   all) and QUALITY_HEATMAPS (default the default estimator's alone: 1080p heat
+#                   maps of every estimator exceed the 16 MiB a returned file may have)
 #     gi[:BIAS]     bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests, for --gi-bias
 #                   unbiased and biased (or the one named)
 #     fv            DI passes with --final-visibility-reuse off / on (many-lights 3.4M, 1M,
@@ -105,6 +107,7 @@ for stage in "$@"; do
     quality:*)
       list=${stage#quality:}
       timeout 560 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes "$list" --out "$OUT/quality_${list//,/_}" \
+        --estimators "${QUALITY_ESTIMATORS:-all}" --heatmaps "${QUALITY_HEATMAPS:-restir-spatiotemporal-biased}" \
         --work /tmp/quality_work > "$OUT/quality_${list//,/_}.log" 2>&1
       mv "$OUT/quality_${list//,/_}.log" "$OUT/quality_${list//,/_}/" 2>/dev/null
       tail -n 64 "$OUT/quality_${list//,/_}/quality_${list//,/_}.log" >> "$SUMMARY" ;;

@@ -139,6 +139,8 @@ ALL_ESTIMATORS=(
   "restir-spatiotemporal-biased-fv|--direct restir --reuse spatiotemporal --bias biased --final-visibility-reuse"
   "restir-spatiotemporal-biased-boil|--direct restir --reuse spatiotemporal --bias biased --boiling-filter 0.2"
   "restir-spatiotemporal-biased-feedback|--direct restir --reuse spatiotemporal --bias biased --spatial-feedback"
+  "restir-spatiotemporal-biased-nc05|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 0.5"
+  "restir-spatiotemporal-biased-nc1|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 1"
 )
 selected() {  # id, comma-separated list (or "all")
   [ "$2" = all ] || [[ ",$2," == *",$1,"* ]]

@@ -34,6 +34,7 @@ ESTIMATOR_ORDER = [
     "restir-spatiotemporal-biased", "restir-spatiotemporal-unbiased",
     "restir-spatiotemporal-biased-fv", "restir-spatiotemporal-biased-boil",
     "restir-spatiotemporal-biased-feedback",
+    "restir-spatiotemporal-biased-nc05", "restir-spatiotemporal-biased-nc1",
 ]
 
 
@@ -85,7 +86,10 @@ def main():
         check_path = os.path.join(d, "ref_check.json")
         if os.path.exists(check_path):
             scene["reference_error"] = load(check_path)["rel_mse"]
-        for eid in ESTIMATOR_ORDER:
+        # The known estimators in table order, then any other the benchmark wrote (a row added
+        # to bench/quality_bench.sh is never dropped for want of a name here).
+        found = sorted(f[:-len("_still_compare.json")] for f in os.listdir(d) if f.endswith("_still_compare.json"))
+        for eid in ESTIMATOR_ORDER + [e for e in found if e not in ESTIMATOR_ORDER]:
             still_path = os.path.join(d, f"{eid}_still_compare.json")
             if not os.path.exists(still_path):
                 continue
