@@ -130,6 +130,10 @@ for stage in "$@"; do
       for c in "${scenes[@]}"; do
         for fv in off on; do runs+=("${c%%|*}_$fv|--indirect off --final-visibility-reuse $fv ${c#*|}"); done
       done
+      # Without initial visibility (its shadow ray is at least 3.7 ms at 3.4M lights), alone and
+      # with final-visibility reuse, which then learns visibility from shade's rays only.
+      runs+=("ml3m_novis|--indirect off --visibility-reuse off ${scenes[0]#*|}"
+             "ml3m_novis_fv|--indirect off --visibility-reuse off --final-visibility-reuse ${scenes[0]#*|}")
       bench_runs fv 120 200 "${runs[@]}"
       if [ "$stage" = fv ]; then
         timeout 300 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes default,small,ml1m \

@@ -21,7 +21,10 @@
 #                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased},
 #                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse),
 #                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2),
-#                         restir-spatiotemporal-biased-feedback (with --spatial-feedback)
+#                         restir-spatiotemporal-biased-feedback (with --spatial-feedback),
+#                         restir-spatiotemporal-biased-nc05 / -nc1 (--neighbor-confidence 0.5 / 1),
+#                         restir-spatiotemporal-biased-novis (--visibility-reuse off: no initial
+#                         shadow ray), restir-spatiotemporal-biased-novis-fv (and final-visibility reuse)
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)
 #     --moving-frame N    moving camera: the frame of --camera-path orbit measured (default 63)
 #     --ref-frames R      accumulated-RIS references: frames (default 1024)
@@ -141,6 +144,8 @@ ALL_ESTIMATORS=(
   "restir-spatiotemporal-biased-feedback|--direct restir --reuse spatiotemporal --bias biased --spatial-feedback"
   "restir-spatiotemporal-biased-nc05|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 0.5"
   "restir-spatiotemporal-biased-nc1|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 1"
+  "restir-spatiotemporal-biased-novis|--direct restir --reuse spatiotemporal --bias biased --visibility-reuse off"
+  "restir-spatiotemporal-biased-novis-fv|--direct restir --reuse spatiotemporal --bias biased --visibility-reuse off --final-visibility-reuse"
 )
 selected() {  # id, comma-separated list (or "all")
   [ "$2" = all ] || [[ ",$2," == *",$1,"* ]]
