@@ -35,6 +35,7 @@ ESTIMATOR_ORDER = [
     "restir-spatiotemporal-biased-fv", "restir-spatiotemporal-biased-boil",
     "restir-spatiotemporal-biased-feedback",
     "restir-spatiotemporal-biased-nc05", "restir-spatiotemporal-biased-nc1",
+    "restir-spatiotemporal-biased-r8", "restir-spatiotemporal-biased-r16",
     "restir-spatiotemporal-biased-novis", "restir-spatiotemporal-biased-novis-fv",
 ]
 
