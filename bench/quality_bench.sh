@@ -226,6 +226,9 @@ for entry in "${ALL_SCENES[@]}"; do
     heat=()
     selected "$eid" "$HEATMAPS" && heat=(--heatmap "$OUT/heatmaps/${sid}_${eid}.png") && mkdir -p "$OUT/heatmaps"
     restir compare "$dir/${eid}_still.exr" "$dir/ref_still.exr" --json "$dir/${eid}_still_compare.json" "${heat[@]}"
+    # Luminance alone: the part of the error that resampling can reduce (a one-sample estimator
+    # with a luminance target keeps its colour noise however many candidates it sees).
+    restir compare "$dir/${eid}_still.exr" "$dir/ref_still.exr" --luminance --json "$dir/${eid}_still_lum_compare.json"
     restir compare "$dir/${eid}_moving.exr" "$dir/ref_moving.exr" --json "$dir/${eid}_moving_compare.json"
   done
 done

@@ -3,7 +3,8 @@
 
 usage: tools/quality_table.py WORK OUT
 
-Reads WORK/<scene>/<estimator>_{still,moving}_compare.json (`restir compare --json`),
+Reads WORK/<scene>/<estimator>_{still,moving,still_lum}_compare.json (`restir compare --json`;
+still_lum: with --luminance, where present),
 <estimator>_still_stats.json (`restir render --stats`) and ref_check.json, and writes
 OUT/results.json (every number), OUT/table.md (the Markdown table of docs/quality.md) and prints
 a short table.
@@ -98,12 +99,15 @@ def main():
             still = load(still_path)
             moving_path = os.path.join(d, f"{eid}_moving_compare.json")
             moving = load(moving_path) if os.path.exists(moving_path) else None
+            lum_path = os.path.join(d, f"{eid}_still_lum_compare.json")
+            lum = load(lum_path) if os.path.exists(lum_path) else None
             stats = load(os.path.join(d, f"{eid}_still_stats.json"))
             device = device or stats["meta"].get("device")
             ms = direct_ms(stats)
             scene["estimators"][eid] = {
                 "still": still,
                 "moving": moving,
+                "still_luminance": lum,
                 "ms": ms,
                 "passes_median_ms": {k: v["median_ms"] for k, v in stats["passes"].items()},
                 "efficiency": efficiency(still["rel_mse"], ms),
@@ -133,14 +137,15 @@ def main():
         lines.append("ms are lavapipe CPU times of the passes (timestamps on a CPU device, on a shared machine): "
                      "compare them only as ratios within this run.")
     lines.append("")
-    lines.append("| scene | estimator | still relMSE | moving relMSE | worst-1% share | ms | efficiency vs RIS "
-                 "| vs best of uniform/power | image mean / reference |")
-    lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    lines.append("| scene | estimator | still relMSE | still, luminance | moving relMSE | worst-1% share | ms "
+                 "| efficiency vs RIS | vs best of uniform/power | image mean / reference |")
+    lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for sid, scene in results["scenes"].items():
         for eid, e in scene["estimators"].items():
             s, m = e["still"], e["moving"]
-            lines.append("| {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
-                scene["name"], eid, fmt(s["rel_mse"]), fmt(m["rel_mse"]) if m else "-",
+            lum = e["still_luminance"]
+            lines.append("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |".format(
+                scene["name"], eid, fmt(s["rel_mse"]), fmt(lum["rel_mse"]) if lum else "-", fmt(m["rel_mse"]) if m else "-",
                 fmt(s["worst_1pct_share"], 2), fmt(e["ms"]), fmt(e["efficiency_vs_ris"]),
                 fmt(e["efficiency_vs_best_single"]), fmt(s["mean_ratio"], 4)))
     lines.append("")
@@ -159,11 +164,12 @@ def main():
     print(lines[0])
     if cpu:
         print(lines[1])
-    print(f"{'scene':16s} {'estimator':37s} {'still':>9s} {'moving':>9s} {'worst1%':>7s} {'ms':>9s} {'eff/RIS':>8s} {'mean':>6s}")
+    print(f"{'scene':16s} {'estimator':37s} {'still':>9s} {'lum':>9s} {'moving':>9s} {'worst1%':>7s} {'ms':>9s} {'eff/RIS':>8s} {'mean':>6s}")
     for sid, scene in results["scenes"].items():
         for eid, e in scene["estimators"].items():
             s, m = e["still"], e["moving"]
-            print(f"{scene['name']:16s} {eid:37s} {fmt(s['rel_mse']):>9s} {fmt(m['rel_mse']) if m else '-':>9s} "
+            lum = fmt(e["still_luminance"]["rel_mse"]) if e["still_luminance"] else "-"
+            print(f"{scene['name']:16s} {eid:37s} {fmt(s['rel_mse']):>9s} {lum:>9s} {fmt(m['rel_mse']) if m else '-':>9s} "
                   f"{fmt(s['worst_1pct_share'], 2):>7s} {fmt(e['ms']):>9s} {fmt(e['efficiency_vs_ris']):>8s} "
                   f"{fmt(s['mean_ratio'], 3):>6s}")
         print(f"{scene['name']:16s} reference ({scene.get('reference_kind')}): own relMSE {fmt(scene.get('reference_error'))}")

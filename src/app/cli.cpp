@@ -112,6 +112,9 @@ CommandLine::CommandLine(bool viewer) : app(kDescription, "restir") {
   compareCommand->add_option("test", compareTest, "Image to measure (.exr)")->required();
   compareCommand->add_option("reference", compareReference, "Reference image (.exr)")->required();
   compareCommand->add_option("--heatmap", compareHeatmap, "Write a per-pixel relative-error heat map (PNG)");
+  compareCommand->add_flag("--luminance", compareLuminance,
+                           "Compare the images' Rec. 709 luminance instead of RGB (brightness error alone, "
+                           "without colour noise)");
   compareCommand->add_option("--json", compareJson,
                              "Write the numbers as JSON (rel_mse, rmse, psnr_db, means, worst_1pct_share, "
                              "pixel_rel_mse_p99, pixel_rel_mse_max, worst_pixel)");

@@ -19,6 +19,7 @@ struct CommandLine {
   BenchCommandOptions bench;
   ViewCommandOptions view;
   std::string compareTest, compareReference, compareHeatmap, compareJson;
+  bool compareLuminance = false;
   CLI::App* renderCommand = nullptr;
   CLI::App* benchCommand = nullptr;
   CLI::App* viewCommand = nullptr;

@@ -14,8 +14,9 @@ int runBench(const BenchCommandOptions& options);
 int runView(const ViewCommandOptions& options);
 int runDevices();
 // `restir compare`: prints relMSE, RMSE, PSNR, the means and the worst-pixel statistics
-// (core/metrics.h); optionally writes the heat map (PNG) and the numbers as JSON.
+// (core/metrics.h); optionally writes the heat map (PNG) and the numbers as JSON. With
+// `luminance`, both images are reduced to their luminance first (luminanceImage).
 int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap,
-               const std::string& json);
+               const std::string& json, bool luminance = false);
 
 }  // namespace restir::app

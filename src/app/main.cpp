@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
     if (cli.app.got_subcommand(cli.devicesCommand)) return app::runDevices();
     if (cli.app.got_subcommand(cli.benchCommand)) return app::runBench(cli.bench);
     if (cli.app.got_subcommand(cli.compareCommand)) {
-      return app::runCompare(cli.compareTest, cli.compareReference, cli.compareHeatmap, cli.compareJson);
+      return app::runCompare(cli.compareTest, cli.compareReference, cli.compareHeatmap, cli.compareJson,
+                             cli.compareLuminance);
     }
     if (cli.render.printSettings) {
       std::fputs(app::settingsFlags(cli.render.frame).c_str(), stdout);

@@ -323,7 +323,7 @@ int runDevices() {
 }
 
 int runCompare(const std::string& test, const std::string& reference, const std::string& heatmap,
-               const std::string& json) {
+               const std::string& json, bool luminance) {
   if (!heatmap.empty()) checkWritable(heatmap);
   if (!json.empty()) checkWritable(json);
   ImageF a = readExr(test);
@@ -334,6 +334,10 @@ int runCompare(const std::string& test, const std::string& reference, const std:
   if (a.width != b.width || a.height != b.height) {
     throw Error(fmt::format("{}: size {}x{} differs from {} ({}x{})", test, a.width, a.height, reference, b.width,
                             b.height));
+  }
+  if (luminance) {
+    a = luminanceImage(a);
+    b = luminanceImage(b);
   }
   const ImageError e = compareImages(a, b);
   std::printf("relMSE: %.6g\nRMSE: %.6g\nPSNR: %.4f\nmean: %.6g %.6g\n", e.relMse, e.rmse, e.psnr, e.meanA, e.meanB);
@@ -355,6 +359,7 @@ int runCompare(const std::string& test, const std::string& reference, const std:
         {"width", a.width},
         {"height", a.height},
         {"epsilon", kRelMseEpsilon},
+        {"channels", luminance ? "luminance" : "rgb"},
         {"rel_mse", number(e.relMse)},
         {"rmse", number(e.rmse)},
         {"psnr_db", number(e.psnr)},

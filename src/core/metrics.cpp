@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "shared/math_constants.h"
 
 namespace restir {
 namespace {
@@ -46,6 +47,15 @@ std::array<float, 3> inferno(float t) {
 }
 
 }  // namespace
+
+ImageF luminanceImage(const ImageF& image) {
+  ImageF out = image;
+  for (size_t i = 0; i + 3 < out.rgba.size(); i += 4) {
+    const float y = shared::luminance(glm::vec3(out.rgba[i], out.rgba[i + 1], out.rgba[i + 2]));
+    out.rgba[i] = out.rgba[i + 1] = out.rgba[i + 2] = y;
+  }
+  return out;
+}
 
 ImageError compareImages(const ImageF& test, const ImageF& reference, double epsilon) {
   requireSameSize(test, reference);

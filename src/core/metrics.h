@@ -32,6 +32,11 @@ constexpr double kRelMseEpsilon = 0.01;
 ImageError compareImages(const ImageF& test, const ImageF& reference,
                          double epsilon = kRelMseEpsilon);
 
+// The image with each pixel's RGB replaced by its Rec. 709 luminance (shared/math_constants.h's
+// luminance()), alpha kept: compareImages on two such images measures the error of brightness
+// alone, without the colour noise a one-sample estimator keeps however well it resamples.
+ImageF luminanceImage(const ImageF& image);
+
 // Per-pixel relative squared error (mean over RGB), mapped to a false-colour heat map (for
 // --heatmap): an approximation of matplotlib's "inferno" ramp, log-scaled from relMSE 1e-4
 // (black) to 1 (pale yellow), one quarter of the ramp per decade, clamped outside; NaN shows as

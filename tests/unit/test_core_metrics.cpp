@@ -204,3 +204,21 @@ TEST(CoreMetrics, NanPixelIsTheWorstAndPoisonsTheTotals) {
   EXPECT_EQ(e.worstX, 4u);
   EXPECT_EQ(e.worstY, 7u);
 }
+
+TEST(CoreMetrics, LuminanceCompareDropsColourErrorButKeepsBrightnessError) {
+  // A red-for-grey swap of equal luminance is a large RGB error and none in luminance; a 10 %
+  // brighter test image is the same 1 % relative error (b^2 >> epsilon) either way.
+  const float y = 0.2126f * 2.0f;  // luminance of (2, 0, 0)
+  const restir::ImageF grey = constantImage(8, 8, y, y, y);
+  const restir::ImageF red = constantImage(8, 8, 2.0f, 0.0f, 0.0f);
+  EXPECT_GT(restir::compareImages(red, grey).relMse, 1.0);
+  EXPECT_NEAR(restir::compareImages(restir::luminanceImage(red), restir::luminanceImage(grey)).relMse, 0.0, 1e-12);
+  const restir::ImageF brighter = constantImage(8, 8, 1.1f * y, 1.1f * y, 1.1f * y);
+  const double e = restir::compareImages(restir::luminanceImage(brighter), restir::luminanceImage(grey), 0.0).relMse;
+  EXPECT_NEAR(e, 0.01, 1e-5);
+  // Alpha is kept, colour goes: every channel holds the luminance.
+  const restir::ImageF l = restir::luminanceImage(red);
+  EXPECT_FLOAT_EQ(l.at(3, 3)[0], y);
+  EXPECT_FLOAT_EQ(l.at(3, 3)[2], y);
+  EXPECT_FLOAT_EQ(l.at(3, 3)[3], red.at(3, 3)[3]);
+}
