@@ -153,6 +153,40 @@ TEST(CliReferenceFrame, CompareJsonHoldsTheWorstPixelStatistics) {
   EXPECT_EQ(k["worst_1pct_share"].get<double>(), 0.0);
 }
 
+TEST(CliReferenceFrame, CompareLuminanceIgnoresColourButNotBrightness) {
+  // Test: pixel (2, 1) pure red (1, 0, 0), reference: grey of the same luminance; every other
+  // pixel 10 % brighter than the reference's 0.5 grey. In RGB the red pixel dominates; in
+  // luminance it is exact and the rest hold the error: 0.05^2 / (0.25 + 0.01) per pixel.
+  ImageF reference(10, 5), test(10, 5);
+  for (size_t i = 0; i < reference.rgba.size(); ++i) {
+    reference.rgba[i] = (i % 4 == 3) ? 1.0f : 0.5f;
+    test.rgba[i] = (i % 4 == 3) ? 1.0f : 0.55f;
+  }
+  const float y = 0.2126f;  // luminance of (1, 0, 0)
+  for (int c = 0; c < 3; ++c) {
+    reference.at(2, 1)[c] = y;
+    test.at(2, 1)[c] = c == 0 ? 1.0f : 0.0f;
+  }
+  const auto dir = tempDir();
+  writeExr((dir / "lum_test.exr").string(), test);
+  writeExr((dir / "lum_ref.exr").string(), reference);
+  const std::string json = (dir / "lum.json").string();
+  const auto compare = [&](const std::string& flags) {
+    const RunResult r = run(fmt::format("compare {} {} --json {} {}", (dir / "lum_test.exr").string(),
+                                        (dir / "lum_ref.exr").string(), json, flags));
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    return nlohmann::json::parse(std::ifstream(json));
+  };
+  const nlohmann::json rgb = compare(""), lum = compare("--luminance");
+  EXPECT_EQ(rgb["channels"].get<std::string>(), "rgb");
+  EXPECT_EQ(lum["channels"].get<std::string>(), "luminance");
+  EXPECT_EQ(rgb["worst_pixel"]["x"].get<int>(), 2);
+  const double grey = 0.05 * 0.05 / 0.26;
+  EXPECT_NEAR(lum["rel_mse"].get<double>(), grey * 49.0 / 50.0, 1e-6);
+  EXPECT_NEAR(lum["pixel_rel_mse_max"].get<double>(), grey, 1e-6);
+  EXPECT_GT(rgb["rel_mse"].get<double>(), 10.0 * lum["rel_mse"].get<double>());
+}
+
 TEST(CliReferenceFrame, FreezeFrameOutOfRangeIsOneLine) {
   const RunResult r = run("render --freeze-frame -2 --out /tmp/x.png");  // -1 is "off"
   EXPECT_EQ(r.exitCode, 2) << r.output;
