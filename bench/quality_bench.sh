@@ -174,6 +174,7 @@ restir() {  # restir arguments; logged, niced, stops the benchmark on failure
 cat > "$OUT/config.json" <<EOF
 {"binary": "$BIN", "width": $WIDTH, "height": $HEIGHT, "warmup_frames": $WARMUP, "moving_frame": $MOVING,
  "ref_frames": $REF_FRAMES, "ref_spp": $REF_SPP, "reference": "$REFERENCE", "lavapipe_preset": $LAVAPIPE,
+ "estimators": [$(printf '"%s",' "${ALL_ESTIMATORS[@]%%|*}" | sed 's/,$//')],
  "commit": "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)", "date": "$(date -u +%Y-%m-%d)",
  "host": "$(hostname)"}
 EOF

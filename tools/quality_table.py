@@ -28,17 +28,6 @@ SCENE_NAMES = {
     "mlroom": "ManyLightsRoom",
     "small": "small-lights",
 }
-ESTIMATOR_ORDER = [
-    "uniform", "power", "ris",
-    "restir-temporal-biased", "restir-temporal-unbiased",
-    "restir-spatial-biased", "restir-spatial-unbiased",
-    "restir-spatiotemporal-biased", "restir-spatiotemporal-unbiased",
-    "restir-spatiotemporal-biased-fv", "restir-spatiotemporal-biased-boil",
-    "restir-spatiotemporal-biased-feedback",
-    "restir-spatiotemporal-biased-nc05", "restir-spatiotemporal-biased-nc1",
-    "restir-spatiotemporal-biased-r8", "restir-spatiotemporal-biased-r16",
-    "restir-spatiotemporal-biased-novis", "restir-spatiotemporal-biased-novis-fv",
-]
 
 
 def load(path):
@@ -89,10 +78,11 @@ def main():
         check_path = os.path.join(d, "ref_check.json")
         if os.path.exists(check_path):
             scene["reference_error"] = load(check_path)["rel_mse"]
-        # The known estimators in table order, then any other the benchmark wrote (a row added
-        # to bench/quality_bench.sh is never dropped for want of a name here).
+        # Rows in the benchmark's own estimator order (config.json "estimators"), then any
+        # other it wrote, by name (work folders from before it recorded its order).
+        order = config.get("estimators", [])
         found = sorted(f[:-len("_still_compare.json")] for f in os.listdir(d) if f.endswith("_still_compare.json"))
-        for eid in ESTIMATOR_ORDER + [e for e in found if e not in ESTIMATOR_ORDER]:
+        for eid in order + [e for e in found if e not in order]:
             still_path = os.path.join(d, f"{eid}_still_compare.json")
             if not os.path.exists(still_path):
                 continue

@@ -184,7 +184,11 @@ TEST(CliReferenceFrame, CompareLuminanceIgnoresColourButNotBrightness) {
   const double grey = 0.05 * 0.05 / 0.26;
   EXPECT_NEAR(lum["rel_mse"].get<double>(), grey * 49.0 / 50.0, 1e-6);
   EXPECT_NEAR(lum["pixel_rel_mse_max"].get<double>(), grey, 1e-6);
-  EXPECT_GT(rgb["rel_mse"].get<double>(), 10.0 * lum["rel_mse"].get<double>());
+  // In RGB the red pixel errs by (1 - y)^2 on red and y^2 on green and blue, each over y^2 + 0.01.
+  const double yd = y;
+  const double red = ((1.0 - yd) * (1.0 - yd) + 2.0 * yd * yd) / (yd * yd + 0.01) / 3.0;
+  EXPECT_NEAR(rgb["rel_mse"].get<double>(), (red + 49.0 * grey) / 50.0, 1e-6);
+  EXPECT_NEAR(rgb["pixel_rel_mse_max"].get<double>(), red, 1e-5);
 }
 
 TEST(CliReferenceFrame, FreezeFrameOutOfRangeIsOneLine) {
