@@ -6,12 +6,16 @@
 #define RESTIR_GBUFFER_ACCESS_GLSL
 #include "shared/bindings.h"
 #include "shared/gbuffer_pack.h"
+#include "shared/scene_types.h"
 
 layout(set = kSetGBuffer, binding = kGBufferBindingFrame, scalar) uniform FrameBlock { FrameConstants uFrame; };
 layout(set = kSetGBuffer, binding = kGBufferBindingSurface, rgba32ui) uniform uimage2D uGSurface;
 layout(set = kSetGBuffer, binding = kGBufferBindingMaterial, rg32ui) uniform uimage2D uGMaterial;
-layout(set = kSetGBuffer, binding = kGBufferBindingShading, rgba32ui) uniform uimage2D uGShading;
-layout(set = kSetGBuffer, binding = kGBufferBindingColor, rgba32f) uniform image2D uColor;
+layout(set = kSetGBuffer, binding = kGBufferBindingShading, rg32ui) uniform uimage2D uGShading;
+layout(set = kSetGBuffer, binding = kGBufferBindingColor, rgba16f) uniform image2D uColor;
+layout(set = kSetGBuffer, binding = kGBufferBindingInstances, scalar) readonly buffer GBufferInstanceBlock {
+  InstanceRecord records[];
+} uGInstances;
 
 layout(set = kSetPrevGBuffer, binding = kGBufferBindingSurface, rgba32ui) uniform readonly uimage2D uPrevGSurface;
 layout(set = kSetPrevGBuffer, binding = kGBufferBindingMaterial, rg32ui) uniform readonly uimage2D uPrevGMaterial;
@@ -78,16 +82,24 @@ uint gbufferPrevInstance(ivec2 p) { return gbufferMaterialInstance(imageLoad(uPr
 vec3 gbufferPosition(ivec2 p) {
   return gbufferReconstructPosition(uFrame.camera, gbufferSamplePos(p), uFrame.resolution, gbufferDepth(p));
 }
-// Previous pixel position minus this frame's sample position (pixels).
-vec2 gbufferMotion(ivec2 p) { return gbufferShadingMotion(imageLoad(uGShading, p)); }
+// Previous pixel position minus this frame's sample position (pixels), rebuilt from depth, the
+// hit instance's transforms and last frame's camera (shared/gbuffer_pack.h gbufferMotionVector).
+vec2 gbufferMotionOf(ivec2 p, float depth, uint instance) {
+  mat4 prevWorldFromWorld = depth > 0.0 && instance != kGBufferNoInstance ? uGInstances.records[instance].prevWorldFromWorld
+                                                                          : mat4(1.0);
+  return gbufferMotionVector(uFrame.camera, uFrame.prevCamera, gbufferSamplePos(p), uFrame.resolution, depth,
+                             prevWorldFromWorld);
+}
+vec2 gbufferMotion(ivec2 p) { return gbufferMotionOf(p, gbufferDepth(p), gbufferInstance(p)); }
 // Emitted radiance toward the camera (on a miss: the visible environment).
-vec3 gbufferEmission(ivec2 p) { return gbufferShadingEmission(imageLoad(uGShading, p)); }
+vec3 gbufferEmission(ivec2 p) { return gbufferShadingEmission(imageLoad(uGShading, p).xy); }
 
-// The G-buffer pass's write of one pixel: `s.position` is not stored (it follows from depth).
-void gbufferStore(ivec2 p, GBufferSurface s, vec2 motion, vec3 emission, uint materialSlot) {
+// The G-buffer pass's write of one pixel: `s.position` is not stored (it follows from depth), nor
+// the motion vector (gbufferMotion rebuilds it).
+void gbufferStore(ivec2 p, GBufferSurface s, vec3 emission, uint materialSlot) {
   imageStore(uGSurface, p, gbufferPackSurface(s.depth, s.normal, s.geoNormal, s.roughness, s.metalness));
   imageStore(uGMaterial, p, uvec4(gbufferPackMaterial(s.baseColor, s.alpha, s.instance), 0u, 0u));
-  imageStore(uGShading, p, gbufferPackShading(motion, emission, materialSlot));
+  imageStore(uGShading, p, uvec4(gbufferPackShading(emission, materialSlot), 0u, 0u));
 }
 
 #endif

@@ -94,7 +94,7 @@ float materialAlpha(Material m, vec2 uv) {
 // Everything a pass needs about a surface point.
 struct SurfaceHit {
   vec3 position;       // world space
-  vec3 objectPosition; // object space (for motion vectors)
+  vec3 objectPosition; // object space
   vec3 normal;         // shading normal, world space, unit, on the side the ray came from
   vec3 geoNormal;      // geometric normal, world space, unit, on the side the ray came from
   vec3 baseColor;      // linear

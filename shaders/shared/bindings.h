@@ -30,14 +30,16 @@ RT_CONST uint kSceneBindingRayCounters = 10u;  // uint[kRayCounterSlots]: rays t
 RT_CONST uint kSceneBindingTextures = 11u;   // sampler2D[] (bindless, variable count: the last binding)
 
 // ---- Sets 1 and 2: the G-buffer (render/gbuffer.h): packed integer targets (shared/gbuffer_pack.h
-// has the formats; passes read them through glsl/gbuffer_access.glsl) and the rgba32f colour ----
+// has the formats; passes read them through glsl/gbuffer_access.glsl) and the rgba16f colour ----
 RT_CONST uint kGBufferBindingFrame = 0u;     // uniform FrameConstants
 RT_CONST uint kGBufferBindingSurface = 1u;   // rgba32ui: linear depth (0 = no surface), shading and geometric normals, roughness, metalness
 RT_CONST uint kGBufferBindingMaterial = 2u;  // rg32ui: base colour (linear), coverage alpha, hit instance
-RT_CONST uint kGBufferBindingShading = 3u;   // rgba32ui: motion vector (pixels), emission toward the camera, material index + 1
+RT_CONST uint kGBufferBindingShading = 3u;   // rg32ui: emission toward the camera, material index + 1
                                              // (this frame only: set 2 binds this frame's too)
-RT_CONST uint kGBufferBindingColor = 4u;     // rgba32f: rgb the beauty image: preview shading, then composite's (single-buffered)
+RT_CONST uint kGBufferBindingColor = 4u;     // rgba16f: rgb the beauty image: preview shading, then composite's (single-buffered; clamped to 65504)
 RT_CONST uint kGBufferTargetCount = 4u;      // surface .. color
+RT_CONST uint kGBufferBindingInstances = 5u;  // InstanceRecord[]: this frame's instance transforms (the scene's buffer,
+                                              // kSceneBindingInstances), from which motion vectors are rebuilt
 
 // ---- Ray payload locations -----------------------------------------------------------------------------
 RT_CONST int kPayloadPrimary = 0;  // PrimaryPayload (passes/gbuffer/gbuffer_io.h): primary and bounce rays

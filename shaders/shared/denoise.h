@@ -79,6 +79,21 @@ RT_FN float temporalAlpha(float historyLength, float minAlpha) {
 // 4.2), never negative.
 RT_FN float varianceFromMoments(float mu1, float mu2) { return max(0.0f, mu2 - mu1 * mu1); }
 
+// Storage form of the moments (SVGF's rg16f moment images, 4 bytes a pixel): mu_1 and the
+// standard deviation sigma = sqrt(mu_2 - mu_1^2) instead of mu_2. Stored as half floats, mu_2 -
+// mu_1^2 would cancel: a pixel of luminance 100 and variance 1e-2 differs from mu_1^2 in the
+// sixth digit of mu_2, below a half's eleven bits. Unpacking rebuilds mu_2 = sigma^2 + mu_1^2
+// from the rounded mu_1 itself, so the variance comes back to the half's relative precision
+// (2^-11 of sigma) whatever mu_1 is, and blending and filtering still work on raw moments in
+// fp32 registers. sigma rather than the variance keeps dark pixels out of the half's subnormals
+// (a variance of 1e-6 is a sigma of 1e-3). Both are clamped to the largest finite half.
+RT_CONST float kMomentsHalfMax = 65504.0f;
+RT_FN vec2 momentsToStorage(vec2 mu) {
+  float sigma = sqrt(varianceFromMoments(mu.x, mu.y));
+  return vec2(clamp(mu.x, -kMomentsHalfMax, kMomentsHalfMax), min(sigma, kMomentsHalfMax));
+}
+RT_FN vec2 momentsFromStorage(vec2 stored) { return vec2(stored.x, stored.y * stored.y + stored.x * stored.x); }
+
 RT_END_NAMESPACE
 
 #endif  // RESTIR_SHARED_DENOISE_H

@@ -4,8 +4,8 @@
 // glsl/gbuffer_access.glsl, and Renderer::readbackTarget decodes the same way on the CPU, so the
 // format lives here only. Round-trip error bounds are tested in tests/unit/test_shared_gbuffer.cpp.
 //
-// Per pixel, 40 bytes (was 96 in rgba32f): surface 16 + material 8 for each of the two frames
-// the passes read (this one and the last), shading 16 for this frame only.
+// Per pixel, 56 bytes (was 96 in rgba32f): surface 16 + material 8 for each of the two frames
+// the passes read (this one and the last), shading 8 for this frame only.
 //   surface  (rgba32ui) x linear depth (fp32 bits; 0 = no surface)
 //                       y shading normal, octahedral, snorm16 x 2
 //                       z geometric normal, octahedral, snorm16 x 2
@@ -14,10 +14,11 @@
 //                       y instance (gl_InstanceID, 24 bits; kGBufferNoInstance on a miss) |
 //                         coverage alpha << 24 (unorm8, rounded up: a kept alpha-MASK texel never
 //                         reads below its cutoff)
-//   shading  (rgba32ui) x, y motion vector (fp32 bits, pixels)
-//                       z emission r, g (half x 2); w emission b (half) | (material index + 1) << 16
+//   shading  (rg32ui)   x emission r, g (half x 2); y emission b (half) | (material index + 1) << 16
 // The world position is not stored: it is rebuilt from the linear depth along the pixel's
-// primary ray (gbufferReconstructPosition), to float precision of that ray.
+// primary ray (gbufferReconstructPosition), to float precision of that ray. Nor is the motion
+// vector: it follows from that position, the hit instance's prevWorldFromWorld and last frame's
+// camera (gbufferMotionVector).
 #ifndef RESTIR_GBUFFER_PACK_H
 #define RESTIR_GBUFFER_PACK_H
 #include "camera.h"
@@ -98,19 +99,17 @@ RT_FN uint gbufferMaterialInstance(uvec2 m) { return m.y & 0xFFFFFFu; }
 
 // Emission is clamped to [0, kGBufferHalfMax] (no infinity from a firefly or an HDR sun);
 // `materialSlot` is material index + 1 (0: no surface), < 65536.
-RT_FN uvec4 gbufferPackShading(vec2 motion, vec3 emission, uint materialSlot) {
+RT_FN uvec2 gbufferPackShading(vec3 emission, uint materialSlot) {
   vec3 e = emission;
   if (isnan(e.x) || isnan(e.y) || isnan(e.z)) e = vec3(0.0f);
   e = clamp(e, vec3(0.0f), vec3(kGBufferHalfMax));
-  return uvec4(floatBitsToUint(motion.x), floatBitsToUint(motion.y), packHalf2x16(vec2(e.x, e.y)),
-               (packHalf2x16(vec2(e.z, 0.0f)) & 0xFFFFu) | (min(materialSlot, 0xFFFFu) << 16u));
+  return uvec2(packHalf2x16(vec2(e.x, e.y)), (packHalf2x16(vec2(e.z, 0.0f)) & 0xFFFFu) | (min(materialSlot, 0xFFFFu) << 16u));
 }
-RT_FN vec2 gbufferShadingMotion(uvec4 s) { return vec2(uintBitsToFloat(s.x), uintBitsToFloat(s.y)); }
-RT_FN vec3 gbufferShadingEmission(uvec4 s) {
-  vec2 rg = unpackHalf2x16(s.z);
-  return vec3(rg.x, rg.y, unpackHalf2x16(s.w & 0xFFFFu).x);
+RT_FN vec3 gbufferShadingEmission(uvec2 s) {
+  vec2 rg = unpackHalf2x16(s.x);
+  return vec3(rg.x, rg.y, unpackHalf2x16(s.y & 0xFFFFu).x);
 }
-RT_FN uint gbufferShadingMaterialSlot(uvec4 s) { return s.w >> 16u; }
+RT_FN uint gbufferShadingMaterialSlot(uvec2 s) { return s.y >> 16u; }
 
 // ---- Position from depth ------------------------------------------------------------------------
 
@@ -125,6 +124,27 @@ RT_FN vec3 gbufferReconstructPosition(CameraData cam, vec2 samplePos, vec2 resol
   cameraRay(cam, samplePos, resolution, origin, direction);
   float along = dot(direction, cam.forward);  // > 0 for every ray through the image
   return origin + direction * (depth / along);
+}
+
+// ---- Motion vectors ------------------------------------------------------------------------------
+
+// Pixel `samplePos`'s motion vector: where its surface point was in last frame's image minus
+// where it is now (pixels). `depth` and the position follow gbufferReconstructPosition;
+// `prevWorldFromWorld` is the hit instance's (InstanceRecord; the identity for a static one).
+// Where no surface was hit (depth 0) the view direction is reprojected at infinity, so only
+// the camera's rotation moves it. Points behind last frame's camera give -1e9 (off screen).
+RT_FN vec2 gbufferMotionVector(CameraData cam, CameraData prevCam, vec2 samplePos, vec2 resolution, float depth,
+                               mat4 prevWorldFromWorld) {
+  vec3 prevWorld;
+  if (depth > 0.0f) {
+    prevWorld = vec3(prevWorldFromWorld * vec4(gbufferReconstructPosition(cam, samplePos, resolution, depth), 1.0f));
+  } else {
+    vec3 origin;
+    vec3 direction;
+    cameraRay(cam, samplePos, resolution, origin, direction);
+    prevWorld = prevCam.position + direction * 1e6f;
+  }
+  return cameraProject(prevCam, prevWorld, resolution) - samplePos;
 }
 
 RT_END_NAMESPACE

@@ -51,7 +51,11 @@ struct GeometryRecord {
 // One TLAS instance, 144 bytes. gl_InstanceID indexes the array.
 struct InstanceRecord {
   mat4 worldFromObject;
-  mat4 prevWorldFromObject;  // last frame's transform, for motion vectors
+  // Last frame's placement of this frame's world points: prevWorld = prevWorldFromWorld * world
+  // (prevWorldFromObject * inverse(worldFromObject), computed in double on the CPU; exactly the
+  // identity for an instance that did not move). Motion vectors are rebuilt from it
+  // (shared/gbuffer_pack.h gbufferMotionVector).
+  mat4 prevWorldFromWorld;
   uint firstGeometry;        // GeometryRecord index of the mesh's first primitive (+ gl_GeometryIndexEXT)
   uint meshIndex;
   float determinantSign;     // sign(det(worldFromObject)): -1 flips the winding (negative scale)

@@ -130,6 +130,7 @@ Renderer::Renderer(const vk::Context& ctx, const scene::Scene& scene, const Rend
       m_composite(m_resources),
       m_reference(m_resources),
       m_traceOnly(m_resources) {
+  m_gbuffer.setInstances(m_scene.instanceRecords());
   // The G-buffer keeps 24 bits of instance and 16 of material slot (shared/gbuffer_pack.h).
   if (scene.instances.size() >= shared::kGBufferMaxInstances || scene.materials.size() >= shared::kGBufferMaxMaterials) {
     throw Error(fmt::format("scene {}: {} instances and {} materials; the G-buffer holds at most {} and {}", scene.source,
@@ -326,19 +327,28 @@ ImageF Renderer::readbackTarget(GBufferTarget target) const {
     out.rgba[p * 4 + 3] = a;
   };
   const size_t n = size_t(w) * h;
-  if (target == GBufferTarget::Motion || target == GBufferTarget::Emission) {
+  if (target == GBufferTarget::Emission) {
     const std::vector<uint32_t> shading = readbackWords(m_gbuffer.image(GBufferImage::Shading));
-    const std::vector<uint32_t> material =
-        target == GBufferTarget::Motion ? readbackWords(m_gbuffer.image(GBufferImage::Material)) : std::vector<uint32_t>{};
     for (size_t p = 0; p < n; ++p) {
-      const uvec4 t = texel4(shading, p);
-      if (target == GBufferTarget::Emission) {
-        put(p, gbufferShadingEmission(t), float(gbufferShadingMaterialSlot(t)));
-      } else {
-        const uint instance = gbufferMaterialInstance(uvec2(material[p * 2], material[p * 2 + 1]));
-        const vec2 m = gbufferShadingMotion(t);
-        put(p, vec3(m.x, m.y, instance == kGBufferNoInstance ? -1.0f : float(instance)), 0.0f);
-      }
+      const uvec2 t(shading[p * 2], shading[p * 2 + 1]);
+      put(p, gbufferShadingEmission(t), float(gbufferShadingMaterialSlot(t)));
+    }
+    return out;
+  }
+  if (target == GBufferTarget::Motion) {
+    // Rebuilt as gbuffer_access.glsl's gbufferMotion does on the GPU, with the same function.
+    const std::vector<uint32_t> surface = readbackWords(m_gbuffer.image(GBufferImage::Surface));
+    const std::vector<uint32_t> material = readbackWords(m_gbuffer.image(GBufferImage::Material));
+    const vec2 resolution{float(w), float(h)};
+    for (size_t p = 0; p < n; ++p) {
+      const float depth = gbufferSurfaceDepth(texel4(surface, p));
+      const uint instance = gbufferMaterialInstance(uvec2(material[p * 2], material[p * 2 + 1]));
+      const bool hit = depth > 0.0f && instance != kGBufferNoInstance;
+      const mat4 prevWorldFromWorld = hit ? m_scene.instanceRecord(instance).prevWorldFromWorld : mat4(1.0f);
+      const vec2 samplePos(float(p % w) + 0.5f + m_gbuffer.jitter().x, float(p / w) + 0.5f + m_gbuffer.jitter().y);
+      const vec2 m = gbufferMotionVector(m_gbuffer.camera(), m_gbuffer.motionCamera(), samplePos, resolution, depth,
+                                         prevWorldFromWorld);
+      put(p, vec3(m.x, m.y, instance == kGBufferNoInstance ? -1.0f : float(instance)), 0.0f);
     }
     return out;
   }

@@ -87,7 +87,7 @@ class Renderer {
   // Any colour image the renderer owns (GENERAL layout; rgba32f, rgba16f or rg32f), as floats.
   ImageF readbackImage(const vk::Image& image) const;
 
-  // The beauty image (rgba32f storage image, GENERAL layout between frames): what a viewer
+  // The beauty image (rgba16f storage image, GENERAL layout between frames): what a viewer
   // presents. Valid until the Renderer is destroyed.
   const vk::Image& outputImage() const { return m_gbuffer.colorTarget(); }
 

@@ -21,8 +21,8 @@ GBuffer::GBuffer(const vk::Context& ctx, uint32_t width, uint32_t height) : m_wi
       m_surfaces[s][i] = vk::Image(ctx, width, height, formats[i], usage, std::string(kTargetNames[i]) + (s ? " B" : " A"));
     }
   }
-  m_shading = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_UINT, usage, "gbuffer shading");
-  m_color = vk::Image(ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT, usage | VK_IMAGE_USAGE_SAMPLED_BIT, "color");
+  m_shading = vk::Image(ctx, width, height, VK_FORMAT_R32G32_UINT, usage, "gbuffer shading");
+  m_color = vk::Image(ctx, width, height, VK_FORMAT_R16G16B16A16_SFLOAT, usage | VK_IMAGE_USAGE_SAMPLED_BIT, "color");
   m_frameConstants = vk::Buffer(ctx, sizeof(shared::FrameConstants), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                 vk::MemoryUsage::Upload, "frame constants");
   const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
@@ -31,6 +31,7 @@ GBuffer::GBuffer(const vk::Context& ctx, uint32_t width, uint32_t height) : m_wi
   for (uint32_t i = 0; i < shared::kGBufferTargetCount; ++i) {
     bindings.push_back({shared::kGBufferBindingSurface + i, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, stages});
   }
+  bindings.push_back({shared::kGBufferBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages});
   for (uint32_t s = 0; s < 2; ++s) {
     m_sets[s] = vk::DescriptorSet(ctx, bindings, 0, s ? "gbuffer B" : "gbuffer A");
     m_sets[s].writeBuffer(shared::kGBufferBindingFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, m_frameConstants.handle());
@@ -38,6 +39,10 @@ GBuffer::GBuffer(const vk::Context& ctx, uint32_t width, uint32_t height) : m_wi
       m_sets[s].writeStorageImage(shared::kGBufferBindingSurface + i, image(s, GBufferImage(i)).view());
     }
   }
+}
+
+void GBuffer::setInstances(const vk::Buffer& records) {
+  for (auto& set : m_sets) set.writeBuffer(shared::kGBufferBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, records.handle());
 }
 
 void GBuffer::beginFrame(VkCommandBuffer cmd, const shared::FrameConstants& frame) {
@@ -52,6 +57,7 @@ void GBuffer::beginFrame(VkCommandBuffer cmd, const shared::FrameConstants& fram
   ++m_frames;
   m_camera[m_current] = frame.camera;
   m_jitter[m_current] = frame.jitter;
+  m_motionCamera = frame.prevCamera;
   shared::FrameConstants constants = frame;
   // Before a second frame there are no previous surfaces: they are never read (hasPrevious), but
   // the fields then name this frame's camera.

@@ -1,10 +1,11 @@
 // The G-buffer: the render-size targets of shared/bindings.h (packed integer storage images in
-// the formats of shared/gbuffer_pack.h, and the rgba32f colour, all in GENERAL layout), the
+// the formats of shared/gbuffer_pack.h, and the rgba16f colour, all in GENERAL layout), the
 // frame-constant buffer, and the descriptor sets kSetGBuffer / kSetPrevGBuffer every pass binds.
 // The surface and material targets are double-buffered so that last frame's stay readable
-// (temporal reuse, SVGF and accumulation reproject into them); the shading target (motion,
-// emission) and the colour target are single. Owned by the Renderer; the G-buffer pass
-// (passes/gbuffer) writes it.
+// (temporal reuse, SVGF and accumulation reproject into them); the shading target (emission,
+// material) and the colour target are single. Motion vectors are not stored: the sets also bind
+// the scene's instance records (setInstances), from which gbuffer_access.glsl rebuilds them.
+// Owned by the Renderer; the G-buffer pass (passes/gbuffer) writes it.
 #pragma once
 
 #include <array>
@@ -35,6 +36,9 @@ class GBuffer {
   // prevGBufferCamera / prevGBufferJitter set to what the previous surfaces were rendered with.
   // Targets are in GENERAL layout from the first call on (`cmd` records that transition once).
   void beginFrame(VkCommandBuffer cmd, const shared::FrameConstants& frame);
+  // Binds the scene's InstanceRecord[] (GpuScene::instanceRecords) at kGBufferBindingInstances of
+  // both sets. Once, before the first frame.
+  void setInstances(const vk::Buffer& records);
 
   const vk::Image& image(GBufferImage t) const { return image(m_current, t); }
   const vk::Image& previousImage(GBufferImage t) const { return image(1 - m_current, t); }
@@ -42,6 +46,8 @@ class GBuffer {
   // The camera and jitter this frame's targets were rendered with (what decoding positions needs).
   const shared::CameraData& camera() const { return m_camera[m_current]; }
   shared::vec2 jitter() const { return m_jitter[m_current]; }
+  // The camera this frame's motion vectors point into (FrameConstants::prevCamera).
+  const shared::CameraData& motionCamera() const { return m_motionCamera; }
   // The one layout of both sets (frame constants + targets); current and previous differ in the
   // surface and material targets and share the frame constants, shading and colour targets.
   VkDescriptorSetLayout setLayout() const { return m_sets[0].layout(); }
@@ -51,8 +57,8 @@ class GBuffer {
   bool hasPrevious() const { return m_frames >= 2; }
   uint32_t width() const { return m_width; }
   uint32_t height() const { return m_height; }
-  // Bytes per pixel of all targets, both frames: 2 x (16 + 8) + 16 + 16.
-  static constexpr uint32_t kBytesPerPixel = 2 * (16 + 8) + 16 + 16;
+  // Bytes per pixel of all targets, both frames: 2 x (16 + 8) + 8 + 8.
+  static constexpr uint32_t kBytesPerPixel = 2 * (16 + 8) + 8 + 8;
 
  private:
   static constexpr size_t kDoubleTargets = 2;  // surface, material
@@ -70,6 +76,7 @@ class GBuffer {
   std::array<vk::DescriptorSet, 2> m_sets;
   std::array<shared::CameraData, 2> m_camera{};
   std::array<shared::vec2, 2> m_jitter{};
+  shared::CameraData m_motionCamera{};
   uint32_t m_current = 1;
   uint32_t m_frames = 0;
 };

@@ -297,7 +297,8 @@ void GpuScene::recordUpdate(VkCommandBuffer cmd, float frame) {
     const float det = glm::determinant(glm::mat3(world));
     InstanceRecord rec{};
     rec.worldFromObject = world;
-    rec.prevWorldFromObject = frame > 0.0f ? prev : world;
+    rec.prevWorldFromWorld = glm::mat4(1.0f);
+    if (frame > 0.0f && prev != world) rec.prevWorldFromWorld = glm::mat4(glm::dmat4(prev) * glm::inverse(glm::dmat4(world)));
     rec.firstGeometry = m_firstGeometry[inst.mesh];
     rec.meshIndex = inst.mesh;
     rec.determinantSign = det < 0.0f ? -1.0f : 1.0f;

@@ -38,6 +38,12 @@ class GpuScene {
   VkDescriptorSet set() const { return m_set.set(); }
   const GpuSceneStats& stats() const { return m_stats; }
   bool hasMotion() const { return m_hasMotion; }
+  // InstanceRecord[] of the last recordUpdate, one per TLAS instance (host-visible and mapped:
+  // instanceRecord reads one on the CPU).
+  const vk::Buffer& instanceRecords() const { return m_instances; }
+  const shared::InstanceRecord& instanceRecord(uint32_t tlasInstance) const {
+    return static_cast<const shared::InstanceRecord*>(m_instances.mapped())[tlasInstance];
+  }
   // The scene instance of each TLAS instance (gl_InstanceID indexes this).
   const std::vector<uint32_t>& tlasInstances() const { return m_tlasInstances; }
   const scene::Scene& scene() const { return m_scene; }

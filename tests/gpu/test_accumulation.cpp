@@ -48,7 +48,10 @@ scene::Camera panCamera(const scene::Camera& c, float targetDistance, uint32_t h
 class Accumulation : public GpuTest {};
 
 // Still view: frame k of the running mean equals the mean of the k frames rendered without
-// accumulation (same frame indices, so the same random numbers), to float rounding.
+// accumulation (same frame indices, so the same random numbers), to the rounding of the rgba16f
+// colour target: the mean (accumulated in fp32) and each frame are rounded to a half on the way
+// out, each within one half ulp, 2^-10 relative (round to nearest or toward zero), so the two
+// differ by at most 2^-9 relative.
 TEST_F(Accumulation, StillViewIsTheMeanOfItsFrames) {
   const scene::Scene s = staticDefault();
   const scene::Camera cam = scene::framingCamera(s.bounds());
@@ -75,7 +78,7 @@ TEST_F(Accumulation, StillViewIsTheMeanOfItsFrames) {
       worst = std::max(worst, std::abs(mean.rgba[p * 4 + size_t(c)] - expected) / std::max(expected, 1e-3));
     }
   std::printf("still view: worst relative difference from the mean of %u frames %.3g\n", frames, worst);
-  EXPECT_LT(worst, 1e-4);
+  EXPECT_LT(worst, std::ldexp(1.0, -9));
 }
 
 // A camera panning sideways at 1.5 px per frame over the (static) default scene for 24 frames.

@@ -1,6 +1,7 @@
 // SharedDenoise.*: the denoiser maths of shaders/shared/denoise.h on the CPU: kernel
 // normalisation, the edge-stopping functions (1 at identity, monotone in the difference), the
-// temporal blend factor, variance from moments and the demodulation albedo.
+// temporal blend factor, variance from moments, the moments' half-float storage form and the
+// demodulation albedo.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -118,6 +119,35 @@ TEST(SharedDenoise, VarianceFromMomentsIsNonNegative) {
   // Samples 1 and 3: mu_1 = 2, mu_2 = 5, variance 1.
   EXPECT_FLOAT_EQ(varianceFromMoments(2.0f, 5.0f), 1.0f);
   EXPECT_EQ(varianceFromMoments(2.0f, 3.9f), 0.0f);  // rounding below zero is clamped
+}
+
+// The moment images are rg16f: what an image store and load does to a vec2.
+vec2 throughHalf(vec2 v) { return glm::unpackHalf2x16(glm::packHalf2x16(v)); }
+
+TEST(SharedDenoise, MomentStorageKeepsTheVarianceInHalfFloats) {
+  // mean, variance: bright with a small variance (where raw moments in halves cancel to
+  // nothing), dark (a variance in the half's subnormals), ordinary, and no variance.
+  const float cases[][2] = {{100.0f, 1.0f}, {100.0f, 1e-2f}, {1e-3f, 1e-6f}, {0.7f, 0.3f}, {5000.0f, 4e4f}, {2.0f, 0.0f}};
+  for (const auto& c : cases) {
+    const float mean = c[0], variance = c[1];
+    const vec2 mu(mean, variance + mean * mean);
+    const vec2 back = momentsFromStorage(throughHalf(momentsToStorage(mu)));
+    EXPECT_NEAR(back.x, mean, mean * 1e-3f) << mean;
+    // The variance to the half's precision of sigma (2^-11, twice that squared) plus fp32
+    // rounding of mu_2, which holds mean^2 as well.
+    const float tolerance = 2.0f * variance / 2048.0f + 4.0f * 1.2e-7f * mu.y;
+    EXPECT_NEAR(varianceFromMoments(back.x, back.y), variance, tolerance) << mean << " " << variance;
+    // What raw moments stored as halves would have kept of the first case's variance: nothing.
+    if (mean == 100.0f && variance == 1.0f) {
+      const vec2 raw = throughHalf(mu);
+      EXPECT_GT(std::abs(varianceFromMoments(raw.x, raw.y) - variance), 100.0f * tolerance);
+    }
+  }
+  // Out of the half's range: clamped, never an infinity.
+  const vec2 huge = momentsToStorage(vec2(1e6f, 1e13f));
+  EXPECT_EQ(huge.x, kMomentsHalfMax);
+  EXPECT_EQ(huge.y, kMomentsHalfMax);
+  EXPECT_EQ(momentsToStorage(vec2(0.0f)), vec2(0.0f));
 }
 
 TEST(SharedDenoise, LuminanceAndDemodulation) {

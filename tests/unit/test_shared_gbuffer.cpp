@@ -1,7 +1,8 @@
 // The G-buffer's packed formats (shared/gbuffer_pack.h) on the CPU: round-trip error bounds of
 // every field, exact values where the format promises them, the clamps, and the world position
 // rebuilt from depth against a double-precision ray cast, including how far it lies from the
-// true surface compared with the shadow-ray offset (no self-shadowing acne).
+// true surface compared with the shadow-ray offset (no self-shadowing acne), and the motion
+// vector rebuilt from depth against a double-precision reprojection.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <random>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "shared/gbuffer_pack.h"
 #include "shared/shadow_ray.h"
@@ -77,7 +79,7 @@ TEST(SharedGBuffer, AlphaRoundsUpToEightBits) {
 }
 
 // Surface: depth bit-exact, roughness and metalness within half a unorm16 code, the instance
-// field keeps 24 bits next to alpha, and the shading target keeps the motion bit-exact.
+// field keeps 24 bits next to alpha, and the shading target keeps the material slot exactly.
 TEST(SharedGBuffer, SurfaceMaterialAndShadingFieldsRoundTrip) {
   for (int i = 0; i < 10000; ++i) {
     const float depth = std::ldexp(uniform(1.0f, 2.0f), int(gen() % 40) - 20);
@@ -91,17 +93,13 @@ TEST(SharedGBuffer, SurfaceMaterialAndShadingFieldsRoundTrip) {
     const uvec2 m = gbufferPackMaterial(vec3(0.25f), alpha, instance);
     ASSERT_EQ(gbufferMaterialInstance(m), instance);
     ASSERT_GE(gbufferMaterialAlpha(m), alpha);
-    const vec2 motion(uniform(-3000, 3000), uniform(-3000, 3000));
     const uint slot = uint(gen()) % 65536u;
-    const uvec4 t = gbufferPackShading(motion, vec3(1.0f), slot);
-    ASSERT_EQ(gbufferShadingMotion(t), motion);
+    const uvec2 t = gbufferPackShading(vec3(1.0f), slot);
     ASSERT_EQ(gbufferShadingMaterialSlot(t), slot);
+    ASSERT_EQ(gbufferShadingEmission(t), vec3(1.0f));
   }
   EXPECT_EQ(gbufferMaterialInstance(gbufferPackMaterial(vec3(0.0f), 1.0f, kGBufferNoInstance)), kGBufferNoInstance);
   EXPECT_EQ(gbufferSurfaceDepth(gbufferEmptySurface()), 0.0f) << "a miss reads as no surface";
-  // A point behind the camera projects to -1e9 pixels: the motion keeps it (fp32), so the
-  // reprojected position stays far off screen.
-  EXPECT_EQ(gbufferShadingMotion(gbufferPackShading(vec2(-1e9f), vec3(0.0f), 0u)).x, -1e9f);
 }
 
 // Emission as half floats: relative error at most 2^-11 in the normal range, clamped to 65504
@@ -109,15 +107,15 @@ TEST(SharedGBuffer, SurfaceMaterialAndShadingFieldsRoundTrip) {
 TEST(SharedGBuffer, EmissionIsHalfFloatClampedToTheHalfRange) {
   for (int i = 0; i < 100000; ++i) {
     const vec3 e(std::ldexp(uniform(1, 2), int(gen() % 28) - 14), uniform(0.001f, 60000.0f), uniform(0.5f, 1.0f));
-    const vec3 d = gbufferShadingEmission(gbufferPackShading(vec2(0.0f), e, 1u));
+    const vec3 d = gbufferShadingEmission(gbufferPackShading(e, 1u));
     for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(d[k] - e[k]), e[k] * std::ldexp(1.0f, -11)) << k;
   }
   const float inf = std::numeric_limits<float>::infinity();
-  const vec3 big = gbufferShadingEmission(gbufferPackShading(vec2(0.0f), vec3(1e6f, inf, 3.0f), 1u));
+  const vec3 big = gbufferShadingEmission(gbufferPackShading(vec3(1e6f, inf, 3.0f), 1u));
   EXPECT_EQ(big.x, kGBufferHalfMax);
   EXPECT_EQ(big.y, kGBufferHalfMax);
   EXPECT_EQ(big.z, 3.0f);
-  EXPECT_EQ(gbufferShadingEmission(gbufferPackShading(vec2(0.0f), vec3(std::nanf(""), 1.0f, 1.0f), 1u)), vec3(0.0f));
+  EXPECT_EQ(gbufferShadingEmission(gbufferPackShading(vec3(std::nanf(""), 1.0f, 1.0f), 1u)), vec3(0.0f));
 }
 
 // A perspective camera at `eye` looking at `target` (the conventions of shared/camera.h).
@@ -169,6 +167,80 @@ TEST(SharedGBuffer, PositionFromDepthStaysFarInsideTheRayOffset) {
   }
   EXPECT_LT(worstRelative, 1e-6);
   EXPECT_LT(worstOffsetFraction, 0.01) << "the rebuilt point must stay far inside the shadow-ray offset";
+}
+
+// Where a world point lands in a camera's image, in double precision (cameraProject's formula).
+glm::dvec2 projectDouble(const CameraData& cam, glm::dvec3 world, glm::dvec2 resolution) {
+  const glm::dvec3 v = world - glm::dvec3(cam.position);
+  const double z = glm::dot(v, glm::dvec3(cam.forward));
+  const double ndcX = glm::dot(v, glm::dvec3(cam.right)) / (z * cam.tanHalfFovY * cam.aspect);
+  const double ndcY = -glm::dot(v, glm::dvec3(cam.up)) / (z * cam.tanHalfFovY);
+  return {(ndcX + 1.0) * 0.5 * resolution.x, (ndcY + 1.0) * 0.5 * resolution.y};
+}
+
+// Motion vectors rebuilt from depth (gbufferMotionVector, what every pass and the Motion AOV
+// use): for random camera moves and instance motions (prevWorldFromWorld built in double, as
+// GpuScene does), each pixel's motion agrees with the double-precision reprojection of its
+// true hit point within 0.01 px at 1920 x 1080; a static instance (the identity) moves with the
+// camera alone; and a pixel without a surface moves with the camera's rotation only.
+TEST(SharedGBuffer, MotionVectorFromDepthMatchesADoubleReprojection) {
+  const vec2 resolution(1920.0f, 1080.0f);
+  const glm::dvec2 res(resolution);
+  double worst = 0.0, largest = 0.0;
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const vec3 eye(uniform(-2, 2), uniform(-2, 2), uniform(4, 8));
+    const CameraData cam = lookAtCamera(eye, vec3(uniform(-1, 1), uniform(-1, 1), 0), 0.8f, resolution.x / resolution.y);
+    const vec3 prevEye = eye + vec3(uniform(-0.3f, 0.3f), uniform(-0.3f, 0.3f), uniform(-0.3f, 0.3f));
+    const CameraData prev = lookAtCamera(prevEye, vec3(uniform(-1, 1), uniform(-1, 1), 0), 0.8f, resolution.x / resolution.y);
+    // The instance: a plane z = 0 in object space; this frame's and last frame's placements.
+    const bool still = trial % 4 == 0;
+    const glm::dmat4 world = glm::translate(glm::dmat4(1.0), glm::dvec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1))) *
+                             glm::rotate(glm::dmat4(1.0), double(uniform(-0.5f, 0.5f)), glm::dvec3(randomUnit()));
+    const glm::dmat4 prevWorld =
+        still ? world
+              : glm::translate(glm::dmat4(1.0), glm::dvec3(uniform(-0.2f, 0.2f), uniform(-0.2f, 0.2f), uniform(-0.2f, 0.2f))) *
+                    world * glm::rotate(glm::dmat4(1.0), double(uniform(-0.1f, 0.1f)), glm::dvec3(randomUnit()));
+    const mat4 prevWorldFromWorld = still ? mat4(1.0f) : mat4(prevWorld * glm::inverse(world));
+    const glm::dvec3 n = glm::normalize(glm::dvec3(glm::transpose(glm::inverse(world)) * glm::dvec4(0, 0, 1, 0)));
+    const glm::dvec3 p0 = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
+    for (int k = 0; k < 200; ++k) {
+      const vec2 samplePos(uniform(0, resolution.x), uniform(0, resolution.y));
+      vec3 origin, direction;
+      cameraRay(cam, samplePos, resolution, origin, direction);
+      const glm::dvec3 o(origin), d(direction);
+      const double denom = glm::dot(n, d);
+      if (std::abs(denom) < 0.2) continue;
+      const double t = glm::dot(n, p0 - o) / denom;
+      if (t <= 0.0) continue;
+      const glm::dvec3 hit = o + d * t;
+      const glm::dvec3 prevHit = glm::dvec3(prevWorld * glm::inverse(world) * glm::dvec4(hit, 1.0));
+      if (glm::dot(prevHit - glm::dvec3(prev.position), glm::dvec3(prev.forward)) < 0.5) continue;
+      const glm::dvec2 expected = projectDouble(prev, prevHit, res) - glm::dvec2(samplePos);
+      const vec2 m = gbufferMotionVector(cam, prev, samplePos, resolution, cameraLinearDepth(cam, vec3(hit)),
+                                         prevWorldFromWorld);
+      worst = std::max(worst, glm::length(glm::dvec2(m) - expected));
+      largest = std::max(largest, glm::length(expected));
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(largest, 50.0) << "the motions must be large enough to matter";
+  EXPECT_LT(worst, 0.01) << "largest motion-vector error (pixels)";
+
+  // No surface: the direction at infinity. A pure translation leaves it in place; a rotation
+  // moves it as the double-precision projection of the same direction does.
+  const CameraData cam = lookAtCamera(vec3(0, 0, 5), vec3(0, 0, 0), 0.8f, resolution.x / resolution.y);
+  CameraData moved = cam;
+  moved.position += vec3(0.5f, -0.2f, 0.3f);
+  const vec2 centre(960.0f, 540.0f);  // the ray along forward, (0, 0, -1)
+  const vec2 still = gbufferMotionVector(cam, moved, centre, resolution, 0.0f, mat4(1.0f));
+  EXPECT_LT(glm::length(still), 1e-3f);
+  const CameraData turned = lookAtCamera(vec3(0, 0, 5), vec3(0.3f, 0.1f, 0), 0.8f, resolution.x / resolution.y);
+  const glm::dvec3 dir = glm::dvec3(0, 0, -1);
+  const glm::dvec2 expected = projectDouble(turned, glm::dvec3(turned.position) + dir * 1e6, res) - glm::dvec2(centre);
+  EXPECT_LT(glm::length(glm::dvec2(gbufferMotionVector(cam, turned, centre, resolution, 0.0f, mat4(1.0f))) - expected), 0.01);
+  EXPECT_GT(glm::length(expected), 50.0);
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ TEST(SharedLayout, GeometryRecordIs24Bytes) {
 TEST(SharedLayout, InstanceRecordIs144Bytes) {
   RESTIR_EXPECT_SIZE(InstanceRecord, 144);
   RESTIR_EXPECT_OFFSET(InstanceRecord, worldFromObject, 0);
-  RESTIR_EXPECT_OFFSET(InstanceRecord, prevWorldFromObject, 64);
+  RESTIR_EXPECT_OFFSET(InstanceRecord, prevWorldFromWorld, 64);
   RESTIR_EXPECT_OFFSET(InstanceRecord, firstGeometry, 128);
   RESTIR_EXPECT_OFFSET(InstanceRecord, meshIndex, 132);
   RESTIR_EXPECT_OFFSET(InstanceRecord, determinantSign, 136);

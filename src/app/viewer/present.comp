@@ -1,12 +1,12 @@
 #version 460
-// The viewer's present pass: the renderer's linear rgba32f output to display-encoded rgba8,
+// The viewer's present pass: the renderer's linear rgba16f output to display-encoded rgba8,
 // with exactly the encoding of core/image.cpp's PNG writer, quantised like it (round to nearest).
 #include "shared/shared_defs.h"
 #include "shared/tonemap.h"
 #include "app/viewer/present_io.h"
 
 layout(local_size_x = kPresentGroupSize, local_size_y = kPresentGroupSize) in;
-layout(set = 0, binding = kPresentBindingSource, rgba32f) uniform readonly image2D uSource;
+layout(set = 0, binding = kPresentBindingSource, rgba16f) uniform readonly image2D uSource;
 layout(set = 0, binding = kPresentBindingTarget, rgba8) uniform writeonly image2D uTarget;
 layout(push_constant, scalar) uniform PushBlock { PresentConstants pc; };
 

@@ -8,7 +8,7 @@
 RT_BEGIN_NAMESPACE
 
 RT_CONST uint kPresentGroupSize = 8;      // workgroup is kPresentGroupSize^2 pixels
-RT_CONST uint kPresentBindingSource = 0;  // rgba32f storage image: linear values to display
+RT_CONST uint kPresentBindingSource = 0;  // rgba16f storage image: linear values to display
 RT_CONST uint kPresentBindingTarget = 1;  // rgba8 storage image: display-encoded, then blitted
 
 struct PresentConstants {

@@ -3,6 +3,9 @@
 
 #include <cstring>
 
+#include <glm/glm.hpp>
+#include <glm/gtc/packing.hpp>
+
 #include "core/error.h"
 
 namespace restir::app {
@@ -27,9 +30,9 @@ Presenter::Presenter(const vk::Context& ctx) : m_ctx(ctx) {
 void Presenter::resize(uint32_t width, uint32_t height) {
   m_encoded = vk::Image(m_ctx, width, height, VK_FORMAT_R8G8B8A8_UNORM,
                         VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "present encoded");
-  m_cpuImage = vk::Image(m_ctx, width, height, VK_FORMAT_R32G32B32A32_SFLOAT,
+  m_cpuImage = vk::Image(m_ctx, width, height, VK_FORMAT_R16G16B16A16_SFLOAT,
                          VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "present cpu image");
-  m_cpuStaging = vk::Buffer(m_ctx, VkDeviceSize(width) * height * 16, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+  m_cpuStaging = vk::Buffer(m_ctx, VkDeviceSize(width) * height * 8, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                             vk::MemoryUsage::Upload, "present cpu staging");
   m_ctx.submitAndWait([&](VkCommandBuffer cmd) {
     vk::transitionImage(cmd, m_encoded.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
@@ -43,7 +46,12 @@ void Presenter::stageCpuImage(const ImageF& image) {
   if (image.width != m_cpuImage.width() || image.height != m_cpuImage.height()) {
     throw Error("view: internal error: CPU image size differs from the render size");
   }
-  std::memcpy(m_cpuStaging.mapped(), image.rgba.data(), image.rgba.size() * sizeof(float));
+  // rgba16f like the renderer's output; values beyond the largest finite half show as it.
+  auto* staging = static_cast<uint32_t*>(m_cpuStaging.mapped());
+  for (size_t i = 0; i + 1 < image.rgba.size(); i += 2) {
+    const glm::vec2 v = glm::clamp(glm::vec2(image.rgba[i], image.rgba[i + 1]), glm::vec2(-65504.0f), glm::vec2(65504.0f));
+    staging[i / 2] = glm::packHalf2x16(v);
+  }
 }
 
 void Presenter::record(VkCommandBuffer cmd, const vk::Image* source, const shared::PresentConstants& constants,

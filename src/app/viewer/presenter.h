@@ -1,4 +1,4 @@
-// The viewer's present pass: encodes a linear rgba32f image for display (present.comp: exposure,
+// The viewer's present pass: encodes a linear rgba16f image for display (present.comp: exposure,
 // ACES fit or clamp, sRGB) into an rgba8 image and blits that to a swapchain image.
 // The source is the Renderer's output image, or an image the CPU filled (AOVs the Renderer
 // maps on the CPU, see viewer.cpp).
@@ -37,7 +37,7 @@ class Presenter {
   vk::DescriptorSet m_set;
   std::unique_ptr<vk::ComputePipeline> m_pipeline;
   vk::Image m_encoded;     // rgba8 storage: what the window shows under the panel
-  vk::Image m_cpuImage;    // rgba32f storage: CPU-mapped AOVs
+  vk::Image m_cpuImage;    // rgba16f storage: CPU-mapped AOVs (clamped to the largest finite half)
   vk::Buffer m_cpuStaging;  // host-visible copy source for m_cpuImage
   VkImageView m_boundSource = VK_NULL_HANDLE;
 };

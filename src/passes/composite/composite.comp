@@ -49,5 +49,5 @@ void main() {
     if (n > 1.0) color = mix(history, color, 1.0 / n);
     imageStore(uAccum, pixel, vec4(color, n));
   }
-  imageStore(uColor, pixel, vec4(color, 1.0));
+  imageStore(uColor, pixel, toHalfRange(vec4(color, 1.0)));
 }

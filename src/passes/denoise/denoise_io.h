@@ -30,8 +30,8 @@ struct BilateralConstants {
 RT_CONST uint kSvgfBindingLighting = 0u;      // rgba16f: noisy lighting of this frame (render::FrameImages::lighting); SVGF
                                               // then uses it as scratch: the integrated colour, and the even a-trous levels' output
 RT_CONST uint kSvgfBindingPrevColor = 1u;     // rgba16f: last frame's colour history (rgb demodulated first a-trous output, a history length)
-RT_CONST uint kSvgfBindingPrevMoments = 2u;   // rg32f: last frame's luminance moments (x mu_1, y mu_2)
-RT_CONST uint kSvgfBindingMoments = 3u;       // rg32f: this frame's moments, same layout
+RT_CONST uint kSvgfBindingPrevMoments = 2u;   // rg16f: last frame's luminance moments (x mu_1, y sigma: shared/denoise.h momentsToStorage)
+RT_CONST uint kSvgfBindingMoments = 3u;       // rg16f: this frame's moments, same layout
 RT_CONST uint kSvgfBindingIntegrated = 4u;    // rgba16f: temporally integrated demodulated colour, a history length: the
                                               // lighting image, written in place (each pixel reads its lighting first)
 RT_CONST uint kSvgfBindingVariance = 5u;      // rgba32f: x luminance variance (Section 4.2), y history length (the `variance`

@@ -8,8 +8,8 @@ layout(local_size_x = kDenoiseGroupSize, local_size_y = kDenoiseGroupSize) in;
 
 layout(set = kSetPass, binding = kSvgfBindingLighting, rgba16f) uniform image2D uLighting;
 layout(set = kSetPass, binding = kSvgfBindingPrevColor, rgba16f) uniform readonly image2D uPrevColor;
-layout(set = kSetPass, binding = kSvgfBindingPrevMoments, rg32f) uniform readonly image2D uPrevMoments;
-layout(set = kSetPass, binding = kSvgfBindingMoments, rg32f) uniform image2D uMoments;
+layout(set = kSetPass, binding = kSvgfBindingPrevMoments, rg16f) uniform readonly image2D uPrevMoments;
+layout(set = kSetPass, binding = kSvgfBindingMoments, rg16f) uniform image2D uMoments;
 layout(set = kSetPass, binding = kSvgfBindingIntegrated, rgba16f) uniform image2D uIntegrated;
 layout(set = kSetPass, binding = kSvgfBindingVariance, rgba32f) uniform writeonly image2D uVariance;
 layout(set = kSetPass, binding = kSvgfBindingAtrousIn, rgba16f) uniform readonly image2D uAtrousIn;
@@ -17,6 +17,12 @@ layout(set = kSetPass, binding = kSvgfBindingAtrousOut, rgba16f) uniform writeon
 layout(set = kSetPass, binding = kSvgfBindingColor, rgba16f) uniform writeonly image2D uColorHistory;
 
 layout(push_constant, scalar) uniform PushBlock { SvgfConstants pc; };
+
+// The moment images hold shared/denoise.h's storage form (mu_1, sigma); these give raw moments
+// (mu_1, mu_2).
+vec2 loadMoments(ivec2 p) { return momentsFromStorage(imageLoad(uMoments, p).xy); }
+vec2 loadPrevMoments(ivec2 p) { return momentsFromStorage(imageLoad(uPrevMoments, p).xy); }
+void storeMoments(ivec2 p, vec2 mu) { imageStore(uMoments, p, vec4(momentsToStorage(mu), 0.0, 0.0)); }
 
 // The variance AOV image is a 1 x 1 placeholder unless the caller asked for that AOV: it is
 // written only inside its own size.

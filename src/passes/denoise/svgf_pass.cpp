@@ -36,13 +36,13 @@ void SvgfPass::allocate(VkCommandBuffer cmd) {
   auto image = [&](VkFormat format, const char* name) {
     return vk::Image(ctx, gbuffer.width(), gbuffer.height(), format, usage, name);
   };
-  // Formats: denoise_io.h. 40 bytes a pixel: colour history 2 x 8, moments 2 x 8, ping 8. The
+  // Formats: denoise_io.h. 32 bytes a pixel: colour history 2 x 8, moments 2 x 4, ping 8. The
   // frame's lighting image (rgba16f, dead once reprojection read it) serves as the second
   // a-trous image: reprojection writes the integrated colour into it, level 0 its output, and
   // the last level's output is it or ping.
   const VkFormat half = VK_FORMAT_R16G16B16A16_SFLOAT;
   m_color = {image(half, "svgf colour history 0"), image(half, "svgf colour history 1")};
-  m_moments = {image(VK_FORMAT_R32G32_SFLOAT, "svgf moments 0"), image(VK_FORMAT_R32G32_SFLOAT, "svgf moments 1")};
+  m_moments = {image(VK_FORMAT_R16G16_SFLOAT, "svgf moments 0"), image(VK_FORMAT_R16G16_SFLOAT, "svgf moments 1")};
   const bool variance = m_resources.aovs.variance;  // else a 1 x 1 placeholder (render::AovImages)
   m_variance = vk::Image(ctx, variance ? gbuffer.width() : 1, variance ? gbuffer.height() : 1,
                          VK_FORMAT_R32G32B32A32_SFLOAT, usage, "svgf variance");

@@ -57,7 +57,7 @@ class SvgfPass : public render::Pass {
 
   render::PassResources m_resources;
   std::array<vk::Image, 2> m_color;    // colour history (level 0 output), ping-pong by parity
-  std::array<vk::Image, 2> m_moments;  // mu_1, mu_2, ping-pong by parity
+  std::array<vk::Image, 2> m_moments;  // mu_1, sigma (rg16f, shared/denoise.h), ping-pong by parity
   vk::Image m_variance, m_ping;
   const vk::Image* m_output = &m_ping;  // the last level's output image (ping or the lighting image)
   std::array<std::array<vk::DescriptorSet, kSetsPerParity>, 2> m_sets;

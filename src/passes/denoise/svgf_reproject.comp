@@ -14,7 +14,7 @@ void main() {
   vec3 lighting = sanitize(imageLoad(uLighting, pixel).xyz);
   if (!(s.depth > 0.0)) {
     imageStore(uIntegrated, pixel, toHalfRange(vec4(lighting, 0.0)));
-    imageStore(uMoments, pixel, vec4(0.0));
+    storeMoments(pixel, vec2(0.0));
     return;
   }
   float z = s.depth;
@@ -35,7 +35,7 @@ void main() {
       vec4 history = imageLoad(uPrevColor, taps.pixel[k]);
       prevColor += taps.weight[k] * history.xyz;
       prevLength += taps.weight[k] * history.w;
-      prevMoments += taps.weight[k] * imageLoad(uPrevMoments, taps.pixel[k]).xy;
+      prevMoments += taps.weight[k] * loadPrevMoments(taps.pixel[k]);
     }
     hasHistory = taps.count > 0;
   }
@@ -47,5 +47,5 @@ void main() {
     moments = mix(prevMoments, moments, temporalAlpha(historyLength, pc.momentsAlpha));
   }
   imageStore(uIntegrated, pixel, toHalfRange(vec4(color, historyLength)));
-  imageStore(uMoments, pixel, vec4(moments, 0.0, 0.0));
+  storeMoments(pixel, moments);
 }

@@ -15,7 +15,7 @@ void main() {
   if (!inScreen(pixel)) return;
   Guide guide = loadGuide(pixel);
   vec4 integrated = imageLoad(uIntegrated, pixel);
-  vec4 moments = imageLoad(uMoments, pixel);
+  vec2 moments = loadMoments(pixel);
   if (!guide.valid) {
     imageStore(uAtrousOut, pixel, toHalfRange(vec4(integrated.xyz, 0.0)));
     storeVarianceAov(pixel, vec4(0.0, 0.0, 0.0, 1.0));
@@ -39,7 +39,7 @@ void main() {
         vec3 cq = imageLoad(uIntegrated, q).xyz;
         w *= svgfLuminanceWeight(l, luminance(cq), 1.0, kSpatialLuminanceSigma * max(l, 1e-3));
         colorSum += w * cq;
-        momentSum += w * imageLoad(uMoments, q).xy;
+        momentSum += w * loadMoments(q);
         weightSum += w;
       }
     }
