@@ -24,20 +24,6 @@
 #include "camera.h"
 #include "octahedral.h"
 
-#ifdef __cplusplus
-#include <glm/gtc/packing.hpp>
-namespace restir::shared {
-using glm::floatBitsToUint;
-using glm::packHalf2x16;
-using glm::packSnorm2x16;
-using glm::packUnorm2x16;
-using glm::uintBitsToFloat;
-using glm::unpackHalf2x16;
-using glm::unpackSnorm2x16;
-using glm::unpackUnorm2x16;
-}  // namespace restir::shared
-#endif
-
 RT_BEGIN_NAMESPACE
 
 RT_CONST uint kGBufferNoInstance = 0xFFFFFFu;    // material.y's instance field on a miss

@@ -8,10 +8,7 @@
 #include "scene_types.h"
 
 #ifdef __cplusplus
-#include <glm/gtc/packing.hpp>
 RT_BEGIN_NAMESPACE
-using glm::packHalf2x16;
-using glm::unpackHalf2x16;
 using std::ldexp;
 using std::log2;
 RT_END_NAMESPACE

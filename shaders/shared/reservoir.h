@@ -41,20 +41,43 @@ RT_FN uint visibilityAged(uint v, uint maxAge) {
   return visibilityKnown(visibilityIsVisible(v), visibilityAge(v) + 1u);
 }
 
-// Storage form, 20 bytes: uv quantised to 16 bits each; the visibility in the light index's top
-// 4 bits (light indices stay below kMaxReservoirLights; an empty reservoir stores kInvalidLight
-// and no visibility); wSum is not stored (it is needed only while candidates stream in: reuse
-// reads M, targetPdf and W), so it unpacks as 0. targetPdf, M and W stay fp32: targetPdf spans
-// more than half floats do (a point light close by), and W and M enter every later weight.
-RT_CONST uint kReservoirLightBits = 28u;
-RT_CONST uint kMaxReservoirLights = 0x0FFFFFFFu;  // light indices 0 .. kMaxReservoirLights - 1
+// Storage form, 16 bytes:
+//   lightWord   light index (24 bits; kPackedNoLight when empty) | visibility (4 bits) << 24 |
+//               targetPdf code bits 0-3 << 28
+//   uv          unorm16 x 2 (the random numbers, quantised before they are evaluated)
+//   targetWord  targetPdf code bits 4-19 | M (half) << 16
+//   W           fp32
+// targetPdf keeps fp32's range (a point light close by spans more than half floats do) with 12
+// mantissa bits (reservoirTargetPdfCode): the ReSTIR DI target is rounded to that grid where it
+// is evaluated (restir_common.glsl evaluateLight), so every weight and W use the value that is
+// stored and the rounded pHat is simply the target (positive wherever the unrounded one is). M
+// is a half: exact for integers up to 2048, 2^-11 relative above; every weight of one reuse pass
+// reads the same stored M, so the pass's MIS weights still sum to one. wSum is not stored (it is
+// needed only while candidates stream in: reuse reads M, targetPdf and W), so it unpacks as 0.
+RT_CONST uint kReservoirLightBits = 24u;
+RT_CONST uint kMaxReservoirLights = 0x00FFFFFFu;  // light indices 0 .. kMaxReservoirLights - 1
+RT_CONST uint kPackedNoLight = 0x00FFFFFFu;       // lightWord's index field of an empty reservoir
 struct PackedReservoir {
-  uint lightIndex;
+  uint lightWord;
   uint uv;          // unorm16x2
-  float targetPdf;
-  float M;
+  uint targetWord;
   float W;
 };
+
+// targetPdf's 20-bit code: fp32 without its sign bit and its 11 lowest mantissa bits, rounded
+// to nearest; never 0 for a positive value (the smallest code instead), so rounding keeps the
+// target's support; non-finite or negative values get a NaN code, which unpacking rejects.
+RT_CONST uint kTargetPdfDroppedBits = 11u;
+RT_CONST uint kTargetPdfNaNCode = 0xFFFFFu;
+RT_FN uint reservoirTargetPdfCode(float p) {
+  if (!(p >= 0.0f) || !isFiniteFloat(p)) return kTargetPdfNaNCode;
+  uint bits = floatBitsToUint(p);
+  uint code = min(bits + (1u << (kTargetPdfDroppedBits - 1u)), 0x7F7FFFFFu) >> kTargetPdfDroppedBits;
+  return p > 0.0f ? max(code, 1u) : 0u;
+}
+RT_FN float reservoirTargetPdfFromCode(uint code) { return uintBitsToFloat(code << kTargetPdfDroppedBits); }
+// The value the storage form keeps of p (idempotent): what evaluateLight returns as pHat.
+RT_FN float reservoirRoundTargetPdf(float p) { return reservoirTargetPdfFromCode(reservoirTargetPdfCode(p)); }
 
 RT_FN Reservoir reservoirEmpty() {
   Reservoir r;
@@ -126,11 +149,16 @@ RT_FN vec2 quantizeUnorm16x2(vec2 v) { return unpackUnorm16x2(packUnorm16x2(v));
 
 RT_FN PackedReservoir reservoirPack(Reservoir r) {
   PackedReservoir p;
-  p.lightIndex = r.lightIndex == kInvalidLight ? kInvalidLight
-                                              : (r.lightIndex & kMaxReservoirLights) | ((r.visibility & 15u) << kReservoirLightBits);
+  uint target = reservoirTargetPdfCode(r.targetPdf);
+  uint light = r.lightIndex == kInvalidLight ? kPackedNoLight : (r.lightIndex & kMaxReservoirLights);
+  uint visibility = r.lightIndex == kInvalidLight ? kVisibilityUnknown : (r.visibility & 15u);
+  p.lightWord = light | (visibility << 24u) | ((target & 15u) << 28u);
   p.uv = packUnorm16x2(r.uv);
-  p.targetPdf = r.targetPdf;
-  p.M = r.M;
+  // M: clamped to the largest finite half; negative (-1e-30 would round to -0), infinite or
+  // NaN stores a half NaN, which unpacking rejects.
+  bool mValid = r.M >= 0.0f && isFiniteFloat(r.M);
+  uint mHalf = mValid ? (packHalf2x16(vec2(min(r.M, 65504.0f), 0.0f)) & 0xFFFFu) : 0x7E00u;
+  p.targetWord = (target >> 4u) | (mHalf << 16u);
   p.W = r.W;
   return p;
 }
@@ -139,12 +167,13 @@ RT_FN PackedReservoir reservoirPack(Reservoir r) {
 // must not spread through reuse).
 RT_FN Reservoir reservoirUnpack(PackedReservoir p) {
   Reservoir r;
-  r.lightIndex = p.lightIndex == kInvalidLight ? kInvalidLight : (p.lightIndex & kMaxReservoirLights);
-  r.visibility = p.lightIndex == kInvalidLight ? kVisibilityUnknown : (p.lightIndex >> kReservoirLightBits);
+  uint light = p.lightWord & kMaxReservoirLights;
+  r.lightIndex = light == kPackedNoLight ? kInvalidLight : light;
+  r.visibility = light == kPackedNoLight ? kVisibilityUnknown : ((p.lightWord >> 24u) & 15u);
   r.uv = unpackUnorm16x2(p.uv);
-  r.targetPdf = p.targetPdf;
+  r.targetPdf = reservoirTargetPdfFromCode((p.lightWord >> 28u) | ((p.targetWord & 0xFFFFu) << 4u));
   r.wSum = 0.0f;
-  r.M = p.M;
+  r.M = unpackHalf2x16(p.targetWord >> 16u).x;
   r.W = p.W;
   bool finite = isFiniteFloat(r.targetPdf) && isFiniteFloat(r.M) && isFiniteFloat(r.W);
   if (!finite || r.W < 0.0f || r.M < 0.0f || r.targetPdf < 0.0f) return reservoirEmpty();

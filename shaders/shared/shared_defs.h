@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <glm/gtc/packing.hpp>
 namespace restir::shared {
 // GLSL built-ins by their GLSL names (scalar overloads need these; vectors find glm by ADL).
 using glm::abs;
@@ -30,6 +31,15 @@ using glm::step;
 using std::cos;
 using std::exp;
 using std::sin;
+// Bit casts and packing (GLSL's built-ins of the same names).
+using glm::floatBitsToUint;
+using glm::uintBitsToFloat;
+using glm::packHalf2x16;
+using glm::unpackHalf2x16;
+using glm::packSnorm2x16;
+using glm::unpackSnorm2x16;
+using glm::packUnorm2x16;
+using glm::unpackUnorm2x16;
 using glm::uvec3;
 using glm::ivec3;
 using glm::mat3;

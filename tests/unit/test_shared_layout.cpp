@@ -123,13 +123,12 @@ TEST(SharedLayout, EnvironmentMapInfoIs32Bytes) {
   RESTIR_EXPECT_OFFSET(EnvironmentMapInfo, rotationSin, 28);
 }
 
-TEST(SharedLayout, PackedReservoirIs20Bytes) {
-  RESTIR_EXPECT_SIZE(PackedReservoir, 20);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, lightIndex, 0);
+TEST(SharedLayout, PackedReservoirIs16Bytes) {
+  RESTIR_EXPECT_SIZE(PackedReservoir, 16);
+  RESTIR_EXPECT_OFFSET(PackedReservoir, lightWord, 0);
   RESTIR_EXPECT_OFFSET(PackedReservoir, uv, 4);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, targetPdf, 8);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, M, 12);
-  RESTIR_EXPECT_OFFSET(PackedReservoir, W, 16);
+  RESTIR_EXPECT_OFFSET(PackedReservoir, targetWord, 8);
+  RESTIR_EXPECT_OFFSET(PackedReservoir, W, 12);
 }
 
 TEST(SharedLayout, PackedGiReservoirIs32Bytes) {

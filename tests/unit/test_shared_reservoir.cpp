@@ -275,19 +275,20 @@ TEST(SharedReservoir, Unorm16RoundTripsEveryCodeAndQuantizeIsIdempotent) {
 }
 
 // Every stored field survives exactly, the visibility state beside any light index up to the
-// largest; wSum, needed only while candidates stream in, is not stored and unpacks as 0.
+// largest, for targetPdf on its rounding grid (what evaluateLight returns) and M a half;
+// wSum, needed only while candidates stream in, is not stored and unpacks as 0.
 TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
   static_assert(sizeof(PackedReservoir) <= 32);
-  EXPECT_EQ(sizeof(PackedReservoir), 20u);
+  EXPECT_EQ(sizeof(PackedReservoir), 16u);
   std::mt19937 gen(5);
   for (int i = 0; i < 10000; ++i) {
     Reservoir r;
     r.lightIndex = i % 3 == 0 ? kMaxReservoirLights - 1u - gen() % 4u : gen() % 100000u;
     r.visibility = i % 5 == 0 ? kVisibilityUnknown : visibilityKnown(gen() % 2u == 0u, gen() % 4u);
     r.uv = quantizeUnorm16x2(vec2(uniform01(gen), uniform01(gen)));
-    r.targetPdf = std::ldexp(uniform01(gen) + 0.5f, int(gen() % 40) - 20);
+    r.targetPdf = reservoirRoundTargetPdf(std::ldexp(uniform01(gen) + 0.5f, int(gen() % 200) - 100));
     r.wSum = std::ldexp(uniform01(gen) + 0.5f, int(gen() % 40) - 20);
-    r.M = float(gen() % 1000u);
+    r.M = i % 7 == 0 ? 0.25f * float(gen() % 2048u) : float(gen() % 2049u);  // halves: exact
     r.W = std::ldexp(uniform01(gen) + 0.5f, int(gen() % 40) - 20);
     const Reservoir u = reservoirUnpack(reservoirPack(r));
     ASSERT_EQ(u.lightIndex, r.lightIndex);
@@ -298,11 +299,55 @@ TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
     ASSERT_EQ(u.M, r.M);
     ASSERT_EQ(u.W, r.W);
   }
+  // M above 2048 keeps a half's precision; beyond the half range it is clamped, not infinite.
+  Reservoir big = reservoirEmpty();
+  big.lightIndex = 7u;
+  big.targetPdf = 1.0f;
+  big.W = 1.0f;
+  big.M = 4001.0f;
+  EXPECT_NEAR(reservoirUnpack(reservoirPack(big)).M, 4001.0f, 4001.0f / 2048.0f);
+  big.M = 1e6f;
+  EXPECT_EQ(reservoirUnpack(reservoirPack(big)).M, 65504.0f);
   // The empty reservoir survives as empty.
   const Reservoir e = reservoirUnpack(reservoirPack(reservoirEmpty()));
   EXPECT_EQ(e.lightIndex, kInvalidLight);
   EXPECT_EQ(e.visibility, kVisibilityUnknown);
   EXPECT_EQ(e.W, 0.0f);
+}
+
+// The stored targetPdf: within 2^-13 relative of the value (12 mantissa bits, rounded to
+// nearest) over fp32's whole normal range, idempotent, monotone, positive for every positive
+// value (rounding keeps the target's support), 0 for 0, and a value unpacking rejects for
+// negative, infinite or NaN input.
+TEST(SharedReservoir, TargetPdfRoundingKeepsRangeSupportAndOrder) {
+  std::mt19937 gen(17);
+  float previous = 0.0f;
+  for (int e = -126; e <= 127; ++e) {
+    for (int k = 0; k < 200; ++k) {
+      const float p = std::ldexp(1.0f + uniform01(gen) * 0.999f, e);
+      if (!std::isfinite(p)) continue;
+      const float q = reservoirRoundTargetPdf(p);
+      ASSERT_TRUE(std::isfinite(q)) << p;
+      ASSERT_LE(std::abs(q - p), p * std::ldexp(1.0f, -13)) << p;
+      ASSERT_EQ(reservoirRoundTargetPdf(q), q) << p;
+    }
+    const float here = reservoirRoundTargetPdf(std::ldexp(1.0f, e));
+    ASSERT_GT(here, previous) << e;
+    previous = here;
+  }
+  EXPECT_EQ(reservoirRoundTargetPdf(0.0f), 0.0f);
+  EXPECT_GT(reservoirRoundTargetPdf(1e-44f), 0.0f) << "a denormal target stays in the support";
+  EXPECT_EQ(reservoirRoundTargetPdf(std::numeric_limits<float>::max()),
+            reservoirRoundTargetPdf(reservoirRoundTargetPdf(std::numeric_limits<float>::max())));
+  EXPECT_TRUE(std::isfinite(reservoirRoundTargetPdf(std::numeric_limits<float>::max())));
+  for (float bad : {-1.0f, std::numeric_limits<float>::infinity(), std::nanf("")}) {
+    Reservoir r = reservoirEmpty();
+    r.lightIndex = 3u;
+    r.targetPdf = bad;
+    r.M = 1.0f;
+    r.W = 1.0f;
+    EXPECT_FALSE(reservoirValid(reservoirUnpack(reservoirPack(r)))) << bad;
+  }
 }
 
 // Final-visibility state: known / visible / age round-trip, aging stops at the limit, unknown

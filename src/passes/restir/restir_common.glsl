@@ -80,10 +80,14 @@ LightEval evaluateLightRecord(GSurface s, LightRecord l, vec2 uv) {
 // one function, so they agree on pHat; the contribution f that shade multiplies by W is
 // evaluateLightExact's. It is a valid target: wherever f > 0 (the textured emission > 0 in
 // some channel) the untextured factor is > 0 there, fp16 keeps it > 0, and the geometry is the
-// same, so pHat > 0.
+// same, so pHat > 0. pHat is rounded to the grid the packed reservoir stores
+// (shared/reservoir.h reservoirRoundTargetPdf, which keeps positive values positive): the
+// cached pHat a later stage unpacks is then exactly the one its weights were computed with.
 LightEval evaluateLight(GSurface s, uint lightIndex, vec2 uv) {
   if (lightIndex >= pc.lightCount) return noLightEval();
-  return evaluateLightRecord(s, compactLightExpand(uCompactLights.lights[lightIndex]), uv);
+  LightEval e = evaluateLightRecord(s, compactLightExpand(uCompactLights.lights[lightIndex]), uv);
+  e.targetPdf = reservoirRoundTargetPdf(e.targetPdf);
+  return e;
 }
 
 // The exact contribution f_s(y) (without visibility) of light sample (lightIndex, uv): the full
