@@ -23,8 +23,9 @@
 #                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2),
 #                         restir-spatiotemporal-biased-feedback (with --spatial-feedback),
 #                         restir-spatiotemporal-biased-nc05 / -nc1 (--neighbor-confidence 0.5 / 1),
-#                         restir-spatiotemporal-biased-r8 / -r16 (--spatial-radius 8 / 16 pixels, at
-#                         any size: the default is 32 px at 1920 wide, scaled with the width),
+#                         restir-spatiotemporal-biased-r4 / -r16 / -r32 (--spatial-radius 4 / 16 / 32
+#                         pixels, at any size: the default is 8 px at 1920 wide, scaled with the
+#                         width, at least 2 px; -r8 is it at 1080p),
 #                         restir-spatiotemporal-biased-novis (--visibility-reuse off: no initial
 #                         shadow ray), restir-spatiotemporal-biased-novis-fv (and final-visibility reuse)
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)
@@ -146,8 +147,10 @@ ALL_ESTIMATORS=(
   "restir-spatiotemporal-biased-feedback|--direct restir --reuse spatiotemporal --bias biased --spatial-feedback"
   "restir-spatiotemporal-biased-nc05|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 0.5"
   "restir-spatiotemporal-biased-nc1|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 1"
+  "restir-spatiotemporal-biased-r4|--direct restir --reuse spatiotemporal --bias biased --spatial-radius 4"
   "restir-spatiotemporal-biased-r8|--direct restir --reuse spatiotemporal --bias biased --spatial-radius 8"
   "restir-spatiotemporal-biased-r16|--direct restir --reuse spatiotemporal --bias biased --spatial-radius 16"
+  "restir-spatiotemporal-biased-r32|--direct restir --reuse spatiotemporal --bias biased --spatial-radius 32"
   "restir-spatiotemporal-biased-novis|--direct restir --reuse spatiotemporal --bias biased --visibility-reuse off"
   "restir-spatiotemporal-biased-novis-fv|--direct restir --reuse spatiotemporal --bias biased --visibility-reuse off --final-visibility-reuse"
 )

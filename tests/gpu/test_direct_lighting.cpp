@@ -601,8 +601,9 @@ class DirectOrdering : public GpuTest {};
 // unbiased: each must be at least 10 % below the previous, in the mean and in every run.
 // Measured (lavapipe): uniform ~50, power ~5, RIS 0.23, temporal 0.085, spatiotemporal 0.063.
 //
-// The spatial radius is the default, 32 px scaled to this image as it stands at 1920 px
-// (32 x 256 / 1920 = 4.3 px, 1.7 % of the width): an unscaled 32 px is 1/8 of this image, a
+// The spatial radius is the default, 8 px at 1920 px scaled to this image (8 x 256 / 1920 =
+// 1.1 px, so the 2 px floor). The radius was 32 px at 1920 (4.3 px here) until the 1080p
+// benchmark chose 8 px; an unscaled 32 px is 1/8 of this image, a
 // good part of the room, and there the neighbours' lighting differs so much that spatial reuse
 // does not beat temporal reuse on this scene at 4, 8 or 16 frames (measured with pairwise MIS
 // and with the 1/M weights before it: docs/restir.md, "Measured").
@@ -619,7 +620,8 @@ TEST_F(DirectOrdering, ErrorDecreasesFromUniformToSpatiotemporalReuse) {
   for (const ModeCase& m : modes) {
     std::vector<double> errs;
     render::RendererSettings rs = settingsFor(W, H, m, false);
-    EXPECT_FLOAT_EQ(rs.direct.spatialRadiusPixels(W), 32.0f * float(W) / 1920.0f);
+    EXPECT_FLOAT_EQ(rs.direct.spatialRadiusPixels(W),
+                    std::max(passes::DirectLightingSettings::kMinAutoRadius, 8.0f * float(W) / 1920.0f));
     const bool history = m.mode == DirectMode::Restir;
     for (uint32_t rep = 0; rep < R; ++rep) {
       ImageF last;
@@ -813,9 +815,10 @@ TEST_F(DirectShadowBias, BiasedLosesEnergyOnlyNearTheShadowEdge) {
   ShadowScene sc;
   const uint32_t W = kBiasSize, H = kBiasSize;
   ImageF biased, unbiased;
-  // A fixed 32 px radius (the 1080p default, an eighth of this image) so the band near the shadow
-  // holds enough pixels to measure; with the image-scaled default (4.3 px here) biased and
-  // unbiased agreed to 1e-4 on every lit pixel (440 within the band).
+  // A fixed 32 px radius (RTXDI's 1080p radius, an eighth of this image) so the band near the
+  // shadow holds enough pixels to measure; with the image-scaled radius (4.3 px here when the
+  // default was 32 px at 1920) biased and unbiased agreed to 1e-4 on every lit pixel (440 within
+  // the band).
   render::RendererSettings rsBiased = settingsFor(W, H, kRestirBiased, true);
   rsBiased.direct.spatialRadius = 32.0f;
   render::RendererSettings rsUnbiased = settingsFor(W, H, kRestirUnbiased, true);

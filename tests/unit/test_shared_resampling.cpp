@@ -424,7 +424,7 @@ TEST(SharedResampling, PairwiseBoundsWhatConfidenceWeightsAmplify) {
 
 // Neighbour i of k lies in its own equal-area ring; over random rotations and jitters the pattern
 // is uniform over the disk (chi-squared over 8 rings x 8 sectors of equal area, with i drawn
-// uniformly); and at the default 32 px radius no two of the k neighbours fall on one pixel,
+// uniformly); and at a 32 px radius no two of the k neighbours fall on one pixel,
 // which independent uniform offsets do often.
 TEST(SharedResampling, SpiralNeighboursAreStratifiedUniformAndDistinct) {
   std::mt19937 gen(8);
