@@ -23,9 +23,9 @@
 #                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2),
 #                         restir-spatiotemporal-biased-feedback (with --spatial-feedback),
 #                         restir-spatiotemporal-biased-nc05 / -nc1 (--neighbor-confidence 0.5 / 1),
-#                         restir-spatiotemporal-biased-r4 / -r16 / -r32 (--spatial-radius 4 / 16 / 32
-#                         pixels, at any size: the default is 8 px at 1920 wide, scaled with the
-#                         width, at least 2 px; -r8 is it at 1080p),
+#                         restir-spatiotemporal-biased-r4 / -r8 / -r16 / -r32 (--spatial-radius 4 /
+#                         8 / 16 / 32 pixels, at any size: the default is 4 px at 1920 wide, scaled
+#                         with the width, at least 2 px; -r4 is it at 1080p),
 #                         restir-spatiotemporal-biased-novis (--visibility-reuse off: no initial
 #                         shadow ray), restir-spatiotemporal-biased-novis-fv (and final-visibility reuse)
 #     --warmup W          still camera: frames rendered, the last one measured (default 64)

@@ -601,9 +601,9 @@ class DirectOrdering : public GpuTest {};
 // unbiased: each must be at least 10 % below the previous, in the mean and in every run.
 // Measured (lavapipe): uniform ~50, power ~5, RIS 0.23, temporal 0.085, spatiotemporal 0.063.
 //
-// The spatial radius is the default, 8 px at 1920 px scaled to this image (8 x 256 / 1920 =
-// 1.1 px, so the 2 px floor). The radius was 32 px at 1920 (4.3 px here) until the 1080p
-// benchmark chose 8 px; an unscaled 32 px is 1/8 of this image, a
+// The spatial radius is the default, 4 px at 1920 px scaled to this image (4 x 256 / 1920 =
+// 0.53 px, so the 2 px floor). The radius was 32 px at 1920 (4.3 px here) until the 1080p
+// benchmark chose 4 px; an unscaled 32 px is 1/8 of this image, a
 // good part of the room, and there the neighbours' lighting differs so much that spatial reuse
 // does not beat temporal reuse on this scene at 4, 8 or 16 frames (measured with pairwise MIS
 // and with the 1/M weights before it: docs/restir.md, "Measured").
@@ -621,7 +621,7 @@ TEST_F(DirectOrdering, ErrorDecreasesFromUniformToSpatiotemporalReuse) {
     std::vector<double> errs;
     render::RendererSettings rs = settingsFor(W, H, m, false);
     EXPECT_FLOAT_EQ(rs.direct.spatialRadiusPixels(W),
-                    std::max(passes::DirectLightingSettings::kMinAutoRadius, 8.0f * float(W) / 1920.0f));
+                    std::max(passes::DirectLightingSettings::kMinAutoRadius, 4.0f * float(W) / 1920.0f));
     const bool history = m.mode == DirectMode::Restir;
     for (uint32_t rep = 0; rep < R; ++rep) {
       ImageF last;

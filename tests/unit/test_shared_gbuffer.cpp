@@ -131,6 +131,23 @@ CameraData lookAtCamera(vec3 eye, vec3 target, float fovY, float aspect) {
   return c;
 }
 
+// A uniformly random sample position and where its primary ray meets the plane through p0
+// with normal n, in double precision; false if the ray is within minCos of parallel to the
+// plane or the plane is behind the camera.
+bool randomPlaneHit(const CameraData& cam, vec2 resolution, glm::dvec3 n, glm::dvec3 p0, double minCos, vec2& samplePos,
+                    glm::dvec3& hit) {
+  samplePos = vec2(uniform(0, resolution.x), uniform(0, resolution.y));
+  vec3 origin, direction;
+  cameraRay(cam, samplePos, resolution, origin, direction);
+  const glm::dvec3 o(origin), d(direction);
+  const double denom = glm::dot(n, d);
+  if (std::abs(denom) < minCos) return false;
+  const double t = glm::dot(n, p0 - o) / denom;
+  if (t <= 0.0) return false;
+  hit = o + d * t;
+  return true;
+}
+
 // Position from depth: for random cameras (near the origin and 1000 units away) and planes, the
 // rebuilt point of every pixel lies within 1e-6 x its coordinates' size of the double-precision
 // ray-plane intersection, so at most 1/100 of the ray offset scale (rayOffsetScale: 1e-4 of the
@@ -148,15 +165,10 @@ TEST(SharedGBuffer, PositionFromDepthStaysFarInsideTheRayOffset) {
     const glm::dvec3 n = glm::dvec3(randomUnit());
     const glm::dvec3 p0 = glm::dvec3(eye) + glm::dvec3(cam.forward) * double(uniform(0.5f, 20.0f) * scale);
     for (int k = 0; k < 200; ++k) {
-      const vec2 samplePos(uniform(0, resolution.x), uniform(0, resolution.y));
-      vec3 origin, direction;
-      cameraRay(cam, samplePos, resolution, origin, direction);
-      const glm::dvec3 o(origin), d(direction);
-      const double denom = glm::dot(n, d);
-      if (std::abs(denom) < 0.05) continue;  // nearly parallel: no stable hit to compare with
-      const double t = glm::dot(n, p0 - o) / denom;
-      if (t <= 0.0) continue;
-      const glm::dvec3 hit = o + d * t;
+      vec2 samplePos;
+      glm::dvec3 hit;
+      // Nearly parallel rays have no stable hit to compare with.
+      if (!randomPlaneHit(cam, resolution, n, p0, 0.05, samplePos, hit)) continue;
       const float depth = cameraLinearDepth(cam, vec3(hit));
       const vec3 rebuilt = gbufferReconstructPosition(cam, samplePos, resolution, depth);
       const double size = std::max({1.0, std::abs(hit.x), std::abs(hit.y), std::abs(hit.z)});
@@ -205,15 +217,9 @@ TEST(SharedGBuffer, MotionVectorFromDepthMatchesADoubleReprojection) {
     const glm::dvec3 n = glm::normalize(glm::dvec3(glm::transpose(glm::inverse(world)) * glm::dvec4(0, 0, 1, 0)));
     const glm::dvec3 p0 = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
     for (int k = 0; k < 200; ++k) {
-      const vec2 samplePos(uniform(0, resolution.x), uniform(0, resolution.y));
-      vec3 origin, direction;
-      cameraRay(cam, samplePos, resolution, origin, direction);
-      const glm::dvec3 o(origin), d(direction);
-      const double denom = glm::dot(n, d);
-      if (std::abs(denom) < 0.2) continue;
-      const double t = glm::dot(n, p0 - o) / denom;
-      if (t <= 0.0) continue;
-      const glm::dvec3 hit = o + d * t;
+      vec2 samplePos;
+      glm::dvec3 hit;
+      if (!randomPlaneHit(cam, resolution, n, p0, 0.2, samplePos, hit)) continue;
       const glm::dvec3 prevHit = glm::dvec3(prevWorld * glm::inverse(world) * glm::dvec4(hit, 1.0));
       if (glm::dot(prevHit - glm::dvec3(prev.position), glm::dvec3(prev.forward)) < 0.5) continue;
       const glm::dvec2 expected = projectDouble(prev, prevHit, res) - glm::dvec2(samplePos);

@@ -122,7 +122,7 @@ struct DirectLightingSettings {
       Range<float>{0.0f, 180.0f});
     v(spatialNeighbors, {"spatial-neighbors", "Spatial reuse: neighbours per iteration (k)"},
       Range<uint32_t>{0, shared::kMaxSpatialNeighbors});
-    v(spatialRadius, {"spatial-radius", "Spatial reuse: radius of the neighbour disk; 0 = 8 px at 1920 px wide, "
+    v(spatialRadius, {"spatial-radius", "Spatial reuse: radius of the neighbour disk; 0 = 4 px at 1920 px wide, "
                                         "scaled with the image width, at least 2 px",
                       "px"},
       Range<float>{0.0f, 4096.0f});
@@ -169,13 +169,15 @@ struct DirectLightingSettings {
   }
 
   // The disk the neighbours come from, in pixels of a `width`-wide image. The default keeps it
-  // the same part of the image at every resolution: 8 px at 1920 (0.42 % of the width), 2 px
-  // (the floor) at 480 and below. 8 px is the 1080p quality benchmark's best radius on every
-  // scene, still and moving camera, against 16 and 32 px (RTXDI's and the paper's 1080p radius:
-  // 25 % more error on many-lights 10k; docs/quality.md). A fixed 32 px is an eighth of a 256 px
+  // the same part of the image at every resolution: 4 px at 1920 (0.21 % of the width), 2 px
+  // (the floor) at 960 and below. In the 1080p quality benchmark (docs/quality.md, 2026-12-22)
+  // the error falls from 32 to 16, 8 and 4 px on all five scenes, still and moving camera
+  // (32 px, RTXDI's and the paper's 1080p radius: 33 % more still error on many-lights 10k than
+  // 4 px); 3 px is even with 4, and 2 px triples small-lights' moving-camera error. A closer
+  // neighbour's target is more like the pixel's own. A fixed 32 px is an eighth of a 256 px
   // image, and there neighbours whose lighting differs from the pixel's raised the error above
   // temporal reuse alone (docs/restir.md).
-  static constexpr float kReferenceRadius = 8.0f, kReferenceWidth = 1920.0f, kMinAutoRadius = 2.0f;
+  static constexpr float kReferenceRadius = 4.0f, kReferenceWidth = 1920.0f, kMinAutoRadius = 2.0f;
   float spatialRadiusPixels(uint32_t width) const {
     if (spatialRadius > 0.0f) return spatialRadius;
     return std::max(kMinAutoRadius, kReferenceRadius * float(width) / kReferenceWidth);
