@@ -89,6 +89,14 @@ list(REMOVE_ITEM RESTIR_APP_SOURCES ${CMAKE_SOURCE_DIR}/src/app/main.cpp)
 add_library(restir_app STATIC ${RESTIR_APP_SOURCES})
 target_compile_options(restir_app PRIVATE ${RESTIR_WARNINGS})
 target_link_libraries(restir_app PUBLIC restir_lib)
+# The commit the binaries are built from (`restir --version`, bench JSON meta.commit), stamped
+# at every build (cmake/version.cmake): src/app/version.cpp is the one file that includes it.
+set(RESTIR_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/restir_version.h)
+add_custom_target(restir_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${RESTIR_VERSION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${RESTIR_VERSION_HEADER} VERBATIM)
+add_dependencies(restir_app restir_version)
+target_include_directories(restir_app PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # Static libstdc++/libgcc and static zlib: the binary needs only libc and libvulkan at run time,
 # so it can be carried to a machine without Debian's packages (the device machine).

@@ -34,7 +34,8 @@ mkdir -p "$OUT"
 . bench/device_env.sh
 BIN=${BIN:-.gpu/restir-headless}  # the binary under test (env BIN overrides, for a dry run)
 nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader > "$OUT/gpu.txt" 2>&1 || true
-git rev-parse --short HEAD > "$OUT/commit.txt" 2>/dev/null || true
+# The binary's own stamp (cmake/version.cmake): the device machine's checkout may keep stale git metadata.
+"$BIN" --version > "$OUT/commit.txt" 2>/dev/null || true
 SUMMARY="$OUT/summary.txt"
 : > "$SUMMARY"
 

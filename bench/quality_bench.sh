@@ -174,11 +174,14 @@ restir() {  # restir arguments; logged, niced, stops the benchmark on failure
   fi
 }
 
+# The commit the binary names (`--version`, cmake/version.cmake), not this checkout's HEAD: the
+# two differ where the binary was carried (the device machine) or built from uncommitted code.
+COMMIT=$("$BIN" --version 2>/dev/null | sed -n 's/^restir //p')
 cat > "$OUT/config.json" <<EOF
 {"binary": "$BIN", "width": $WIDTH, "height": $HEIGHT, "warmup_frames": $WARMUP, "moving_frame": $MOVING,
  "ref_frames": $REF_FRAMES, "ref_spp": $REF_SPP, "reference": "$REFERENCE", "lavapipe_preset": $LAVAPIPE,
  "estimators": [$(printf '"%s",' "${ALL_ESTIMATORS[@]%%|*}" | sed 's/,$//')],
- "commit": "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)", "date": "$(date -u +%Y-%m-%d)",
+ "commit": "${COMMIT:-unknown}", "date": "$(date -u +%Y-%m-%d)",
  "host": "$(hostname)"}
 EOF
 "$BIN" devices > "$OUT/devices.txt" 2>&1 || true

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include "app/version.h"
+
 namespace restir::app {
 namespace {
 
@@ -98,6 +100,7 @@ template void addSettingsOptions(CLI::App*, ViewCommandOptions&);
 
 CommandLine::CommandLine(bool viewer) : app(kDescription, "restir") {
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("restir ") + buildCommit(), "Print the commit this binary was built from");
   renderCommand = app.add_subcommand("render", "Render a scene headless to PNG or EXR (the default command)");
   addSettingsOptions(renderCommand, render);
   benchCommand = app.add_subcommand("bench", "Measure per-pass GPU times over many frames (JSON out)");

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
     return cli.app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return cli.app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "restir: %s (see --help)\n", e.what());
     return 2;

@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/settings_io.h"
 #include "app/scene_setup.h"
+#include "app/version.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "core/log.h"
@@ -85,6 +86,7 @@ nlohmann::json statsMeta(const FrameSettings& frame, uint32_t frames, const Setu
   const auto& st = renderer.gpuScene().stats();
   return {
       {"scene", setup.scene.source},
+      {"commit", buildCommit()},
       {"width", frame.renderer.width},
       {"height", frame.renderer.height},
       {"frames", frames},

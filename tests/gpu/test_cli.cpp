@@ -1,11 +1,15 @@
-// The restir executable end to end: renders to valid PNG and EXR files, and bad input gives one
-// line naming the problem and a non-zero exit code.
+// The restir executable end to end: renders to valid PNG and EXR files, names its commit, and
+// bad input gives one line naming the problem and a non-zero exit code.
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include <fstream>
+#include <regex>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include "common/run_command.h"
@@ -43,6 +47,23 @@ TEST(Cli, RendersDefaultSceneToPngAndExr) {
   double sum = 0.0;
   for (float v : e.rgba) sum += v;
   EXPECT_GT(sum, 0.0) << "the default scene should not be black";
+}
+
+// `--version` names the commit the binary was built from (cmake/version.cmake: short hash,
+// "-dirty" for uncommitted sources, "unknown" without git), and the bench JSON carries the same
+// stamp, so every measurement names its binary.
+TEST(Cli, VersionNamesTheCommitAndBenchJsonCarriesIt) {
+  RunResult v = run("--version");
+  ASSERT_EQ(v.exitCode, 0) << v.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(v.output, m, std::regex("restir (([0-9a-f]{7,}(-dirty)?)|unknown)\n"))) << v.output;
+  const std::string commit = m[1];
+  auto json = tempDir() / "version_bench.json";
+  RunResult b = run("bench --width 16 --height 16 --frames 2 --warmup 0 --quiet --json " + json.string());
+  ASSERT_EQ(b.exitCode, 0) << b.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["meta"]["commit"], commit);
 }
 
 TEST(Cli, EveryAovWrites) {
