@@ -84,6 +84,8 @@ vec3 gbufferPosition(ivec2 p) {
 }
 // Previous pixel position minus this frame's sample position (pixels), rebuilt from depth, the
 // hit instance's transforms and last frame's camera (shared/gbuffer_pack.h gbufferMotionVector).
+// gbufferMotionOf takes the depth and instance of a GBufferSurface the caller already loaded;
+// gbufferMotion loads them.
 vec2 gbufferMotionOf(ivec2 p, float depth, uint instance) {
   mat4 prevWorldFromWorld = depth > 0.0 && instance != kGBufferNoInstance ? uGInstances.records[instance].prevWorldFromWorld
                                                                           : mat4(1.0);

@@ -87,10 +87,9 @@ RT_FN float varianceFromMoments(float mu1, float mu2) { return max(0.0f, mu2 - m
 // (2^-11 of sigma) whatever mu_1 is, and blending and filtering still work on raw moments in
 // fp32 registers. sigma rather than the variance keeps dark pixels out of the half's subnormals
 // (a variance of 1e-6 is a sigma of 1e-3). Both are clamped to the largest finite half.
-RT_CONST float kMomentsHalfMax = 65504.0f;
 RT_FN vec2 momentsToStorage(vec2 mu) {
   float sigma = sqrt(varianceFromMoments(mu.x, mu.y));
-  return vec2(clamp(mu.x, -kMomentsHalfMax, kMomentsHalfMax), min(sigma, kMomentsHalfMax));
+  return vec2(clamp(mu.x, -kHalfMax, kHalfMax), min(sigma, kHalfMax));
 }
 RT_FN vec2 momentsFromStorage(vec2 stored) { return vec2(stored.x, stored.y * stored.y + stored.x * stored.x); }
 

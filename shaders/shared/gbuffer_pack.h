@@ -22,6 +22,7 @@
 #ifndef RESTIR_GBUFFER_PACK_H
 #define RESTIR_GBUFFER_PACK_H
 #include "camera.h"
+#include "math_constants.h"
 #include "octahedral.h"
 
 RT_BEGIN_NAMESPACE
@@ -29,7 +30,7 @@ RT_BEGIN_NAMESPACE
 RT_CONST uint kGBufferNoInstance = 0xFFFFFFu;    // material.y's instance field on a miss
 RT_CONST uint kGBufferMaxInstances = 0xFFFFFFu;  // instances a scene may have (ids 0 .. this - 1)
 RT_CONST uint kGBufferMaxMaterials = 0xFFFFu;    // materials a scene may have (index + 1 in 16 bits)
-RT_CONST float kGBufferHalfMax = 65504.0f;       // largest finite half: emission is clamped to it
+RT_CONST float kGBufferHalfMax = kHalfMax;       // largest finite half: emission is clamped to it
 
 // ---- Unit vectors: octahedral (shared/octahedral.h), snorm16 x 2 ----------------------------------
 // Largest angular error of the round trip: below 1e-4 rad (6.4e-5 measured; tested).

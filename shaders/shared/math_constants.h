@@ -9,6 +9,10 @@ RT_CONST float kPi = 3.14159265358979323846f;
 RT_CONST float kInvPi = 0.31830988618379067154f;
 RT_CONST float kTwoPi = 6.28318530717958647692f;
 
+// The largest finite half float: what values stored in fp16 are clamped to, so that a firefly
+// or an HDR sun cannot become an infinity.
+RT_CONST float kHalfMax = 65504.0f;
+
 // Rec. 709 luminance of linear RGB.
 RT_FN float luminance(vec3 rgb) { return 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z; }
 

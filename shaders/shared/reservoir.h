@@ -157,7 +157,7 @@ RT_FN PackedReservoir reservoirPack(Reservoir r) {
   // M: clamped to the largest finite half; negative (-1e-30 would round to -0), infinite or
   // NaN stores a half NaN, which unpacking rejects.
   bool mValid = r.M >= 0.0f && isFiniteFloat(r.M);
-  uint mHalf = mValid ? (packHalf2x16(vec2(min(r.M, 65504.0f), 0.0f)) & 0xFFFFu) : 0x7E00u;
+  uint mHalf = mValid ? (packHalf2x16(vec2(min(r.M, kHalfMax), 0.0f)) & 0xFFFFu) : 0x7E00u;
   p.targetWord = (target >> 4u) | (mHalf << 16u);
   p.W = r.W;
   return p;

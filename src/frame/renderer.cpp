@@ -290,7 +290,6 @@ std::vector<uint32_t> Renderer::readbackWords(const vk::Image& image) const {
     case VK_FORMAT_R32G32B32A32_SFLOAT:
     case VK_FORMAT_R32G32B32A32_UINT: words = 4; break;
     case VK_FORMAT_R16G16B16A16_SFLOAT:
-    case VK_FORMAT_R32G32_SFLOAT:
     case VK_FORMAT_R32G32_UINT: words = 2; break;
     case VK_FORMAT_R32_UINT: words = 1; break;
     default: throw Error(fmt::format("readback: image format {} not supported", int(image.format())));
@@ -389,13 +388,6 @@ ImageF Renderer::readbackImage(const vk::Image& image) const {
         const glm::vec2 v = glm::unpackHalf2x16(words[i]);
         raw.rgba[i * 2] = v.x;
         raw.rgba[i * 2 + 1] = v.y;
-      }
-      break;
-    case VK_FORMAT_R32G32_SFLOAT:
-      for (size_t p = 0; p < words.size() / 2; ++p) {
-        std::memcpy(&raw.rgba[p * 4], &words[p * 2], 2 * sizeof(float));
-        raw.rgba[p * 4 + 2] = 0.0f;
-        raw.rgba[p * 4 + 3] = 1.0f;
       }
       break;
     default: throw Error(fmt::format("readback: image format {} is not a colour image", int(image.format())));

@@ -84,7 +84,7 @@ class Renderer {
   // One G-buffer target decoded from its packed storage (shared/gbuffer_pack.h) into the four
   // float channels render/gbuffer.h lists for GBufferTarget.
   ImageF readbackTarget(GBufferTarget target) const;
-  // Any colour image the renderer owns (GENERAL layout; rgba32f, rgba16f or rg32f), as floats.
+  // Any colour image the renderer owns (GENERAL layout; rgba32f or rgba16f), as floats.
   ImageF readbackImage(const vk::Image& image) const;
 
   // The beauty image (rgba16f storage image, GENERAL layout between frames): what a viewer

@@ -145,8 +145,8 @@ TEST(SharedDenoise, MomentStorageKeepsTheVarianceInHalfFloats) {
   }
   // Out of the half's range: clamped, never an infinity.
   const vec2 huge = momentsToStorage(vec2(1e6f, 1e13f));
-  EXPECT_EQ(huge.x, kMomentsHalfMax);
-  EXPECT_EQ(huge.y, kMomentsHalfMax);
+  EXPECT_EQ(huge.x, kHalfMax);
+  EXPECT_EQ(huge.y, kHalfMax);
   EXPECT_EQ(momentsToStorage(vec2(0.0f)), vec2(0.0f));
 }
 

@@ -307,7 +307,7 @@ TEST(SharedReservoir, PackUnpackPreservesEveryStoredFieldExactly) {
   big.M = 4001.0f;
   EXPECT_NEAR(reservoirUnpack(reservoirPack(big)).M, 4001.0f, 4001.0f / 2048.0f);
   big.M = 1e6f;
-  EXPECT_EQ(reservoirUnpack(reservoirPack(big)).M, 65504.0f);
+  EXPECT_EQ(reservoirUnpack(reservoirPack(big)).M, kHalfMax);
   // The empty reservoir survives as empty.
   const Reservoir e = reservoirUnpack(reservoirPack(reservoirEmpty()));
   EXPECT_EQ(e.lightIndex, kInvalidLight);

@@ -7,6 +7,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "core/error.h"
+#include "shared/math_constants.h"
 
 namespace restir::app {
 namespace {
@@ -49,7 +50,7 @@ void Presenter::stageCpuImage(const ImageF& image) {
   // rgba16f like the renderer's output; values beyond the largest finite half show as it.
   auto* staging = static_cast<uint32_t*>(m_cpuStaging.mapped());
   for (size_t i = 0; i + 1 < image.rgba.size(); i += 2) {
-    const glm::vec2 v = glm::clamp(glm::vec2(image.rgba[i], image.rgba[i + 1]), glm::vec2(-65504.0f), glm::vec2(65504.0f));
+    const glm::vec2 v = glm::clamp(glm::vec2(image.rgba[i], image.rgba[i + 1]), glm::vec2(-shared::kHalfMax), glm::vec2(shared::kHalfMax));
     staging[i / 2] = glm::packHalf2x16(v);
   }
 }

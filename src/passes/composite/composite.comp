@@ -37,7 +37,7 @@ void main() {
     vec3 history = vec3(0.0);
     float n = 0.0;
     if (pc.historyValid != 0u && s.depth > 0.0) {
-      ReprojectionTaps taps = reprojectionTaps(pixel, s.position, s.normal, s.instance, gbufferMotion(pixel),
+      ReprojectionTaps taps = reprojectionTaps(pixel, s.position, s.normal, s.instance, gbufferMotionOf(pixel, s.depth, s.instance),
                                                pc.depthTolerance, pc.normalCosTolerance);
       for (int k = 0; k < taps.count; ++k) {
         vec4 h = imageLoad(uHistory, taps.pixel[k]);

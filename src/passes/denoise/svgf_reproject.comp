@@ -29,7 +29,7 @@ void main() {
   vec2 prevMoments = vec2(0.0);  // mu_1, mu_2
   bool hasHistory = false;
   if (pc.historyValid != 0u) {
-    ReprojectionTaps taps = reprojectionTaps(pixel, s.position, normal, s.instance, gbufferMotion(pixel),
+    ReprojectionTaps taps = reprojectionTaps(pixel, s.position, normal, s.instance, gbufferMotionOf(pixel, s.depth, s.instance),
                                              pc.depthTolerance, pc.normalTolerance);
     for (int k = 0; k < taps.count; ++k) {
       vec4 history = imageLoad(uPrevColor, taps.pixel[k]);
