@@ -286,19 +286,29 @@ GpuScene::~GpuScene() {
 }
 
 void GpuScene::recordUpdate(VkCommandBuffer cmd, float frame) {
-  if (m_built && (!m_hasMotion || frame == m_lastFrame)) return;
   auto* records = static_cast<InstanceRecord*>(m_instances.mapped());
+  if (m_built && (!m_hasMotion || frame == m_lastFrame)) {
+    // Nothing moved since the frame rendered last (a paused animation): no TLAS build, and the
+    // instances were where they are now, so the motion they showed then is gone.
+    if (m_hasMotion) {
+      for (uint32_t t = 0; t < m_tlasInstances.size(); ++t) records[t].prevWorldFromWorld = glm::mat4(1.0f);
+    }
+    return;
+  }
+  // "Previous" is the frame rendered last (the viewer's animation may jump or pause); before the
+  // first, one frame back.
+  const float prevFrame = m_built ? m_lastFrame : frame - 1.0f;
   std::vector<VkAccelerationStructureInstanceKHR> instances;
   instances.reserve(m_tlasInstances.size());
   for (uint32_t t = 0; t < m_tlasInstances.size(); ++t) {
     const scene::Instance& inst = m_scene.instances[m_tlasInstances[t]];
     const glm::mat4 world = scene::instanceTransformAt(inst, frame);
-    const glm::mat4 prev = scene::instanceTransformAt(inst, frame - 1.0f);
+    const glm::mat4 prev = scene::instanceTransformAt(inst, prevFrame);
     const float det = glm::determinant(glm::mat3(world));
     InstanceRecord rec{};
     rec.worldFromObject = world;
     rec.prevWorldFromWorld = glm::mat4(1.0f);
-    if (frame > 0.0f && prev != world) rec.prevWorldFromWorld = glm::mat4(glm::dmat4(prev) * glm::inverse(glm::dmat4(world)));
+    if (prevFrame >= 0.0f && prev != world) rec.prevWorldFromWorld = glm::mat4(glm::dmat4(prev) * glm::inverse(glm::dmat4(world)));
     rec.firstGeometry = m_firstGeometry[inst.mesh];
     rec.meshIndex = inst.mesh;
     rec.determinantSign = det < 0.0f ? -1.0f : 1.0f;

@@ -30,8 +30,9 @@ class GpuScene {
   GpuScene(const GpuScene&) = delete;
   GpuScene& operator=(const GpuScene&) = delete;
 
-  // Sets the instance transforms of `frame` (and `frame - 1` as the previous ones) and records
-  // a TLAS build when anything moved or nothing was built yet. Call before the passes trace.
+  // Sets the instance transforms of `frame` (and those of the frame of the last call as the
+  // previous ones: prevWorldFromWorld; `frame - 1` on the first call) and records a TLAS build
+  // when anything moved or nothing was built yet. Call before the passes trace.
   void recordUpdate(VkCommandBuffer cmd, float frame);
 
   VkDescriptorSetLayout layout() const { return m_set.layout(); }

@@ -137,6 +137,27 @@ inline bool allFinite(const ImageF& img) {
   return std::all_of(img.rgba.begin(), img.rgba.end(), [](float v) { return std::isfinite(v); });
 }
 
+// ---- Temporal reuse on a moving instance ----------------------------------------------------
+
+// A white floor filling the view, moving towards the camera 20 units above it by 2.5 units a
+// frame: each frame its depth is 12.5-20 % smaller than last frame's, beyond the reuse depth
+// tests' 10 %, unless they undo the instance's motion. Lit by a point light behind the camera.
+struct ApproachingFloorScene {
+  TestScene t;
+  uint32_t floor = 0;
+  scene::Camera camera = lookAt({0, 0, 20}, {0, 0, 0}, glm::radians(45.0f));
+  static constexpr float kSpeed = 2.5f;  // units per frame, towards the camera
+  ApproachingFloorScene() {
+    floor = t.addQuad({0, 0, 0}, {50, 0, 0}, {0, -50, 0}, makeMaterial({0.8f, 0.8f, 0.8f, 1}, 1, 0));
+    t.scene.instances[floor].motion.type = scene::InstanceMotion::Type::Linear;
+    t.scene.instances[floor].motion.velocity = glm::vec3(0, 0, kSpeed);
+    scene::PunctualLight light;
+    light.position = {0, 0, 25};
+    light.intensity = 100.0f;
+    t.scene.punctualLights.push_back(light);
+  }
+};
+
 // ---- Disocclusion (Denoise.SvgfDoesNotGhostBehindMovingQuad, Accumulation.NoGhostBehindMovingQuad)
 
 // A green quad moving across a white plane at 0.12 units per frame, lit by one point light at

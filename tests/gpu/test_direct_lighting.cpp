@@ -1005,5 +1005,28 @@ TEST_F(DirectAov, TemporalCapBoundsReservoirM) {
   EXPECT_EQ(maxM[1], 16.0f);
 }
 
+// Temporal reuse finds its history on an instance that moves along the view direction: the
+// depth test compares last frame's depth with where the point was then (the instance's motion
+// undone), so the floor approaching the camera at 12.5-20 % of its depth a frame keeps its
+// history and M grows by the 8 candidates every frame (8, 16, 24, 32). Comparing with the
+// current point's depth instead rejects every pixel (M stays 8).
+TEST_F(DirectAov, TemporalReuseFollowsAnInstanceMovingAlongTheView) {
+  ApproachingFloorScene sc;
+  const uint32_t W = 32, H = 24;
+  render::RendererSettings rs = settingsFor(W, H, kRestirTemporalUnbiased, true);
+  rs.direct.bias = BiasMode::Biased;
+  rs.direct.candidates = 8;
+  rs.direct.temporalCap = 20.0f;
+  render::Renderer r(gpuContext(), sc.t.scene, rs);
+  for (uint32_t f = 0; f < 4; ++f) {
+    r.render(stillInput(sc.camera, f, float(f)));
+    const ImageF M = r.readback(Aov::ReservoirM);
+    size_t exact = 0;
+    for (uint32_t y = 0; y < H; ++y)
+      for (uint32_t x = 0; x < W; ++x) exact += M.at(x, y)[0] == 8.0f * float(f + 1);
+    EXPECT_EQ(exact, size_t(W) * H) << "frame " << f;
+  }
+}
+
 }  // namespace
 }  // namespace restir::test

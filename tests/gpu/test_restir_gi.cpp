@@ -196,6 +196,31 @@ TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
   EXPECT_EQ(consistent, withSample);
 }
 
+// The same on a floor that approaches the camera (ApproachingFloorScene, 12.5-20 % of its
+// depth a frame): the depth test undoes the instance's motion, so M counts the frames.
+TEST_F(RestirGiReservoirs, TemporalReuseFollowsAnInstanceMovingAlongTheView) {
+  ApproachingFloorScene sc;
+  render::RendererSettings rs;
+  rs.width = 24;
+  rs.height = 16;
+  rs.direct.mode = passes::DirectMode::Power;
+  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  rs.restirGi.reuse = passes::ReuseMode::Temporal;
+  render::Renderer r(gpuContext(), sc.t.scene, rs);
+  for (uint32_t f = 0; f < 4; ++f) {
+    render::FrameInput in;
+    in.camera = in.prevCamera = sc.camera;
+    in.frameIndex = f;
+    in.frame = float(f);
+    r.render(in);
+    const ImageF m = r.readback(Aov::GiReservoirM);
+    size_t exact = 0;
+    for (uint32_t y = 0; y < m.height; ++y)
+      for (uint32_t x = 0; x < m.width; ++x) exact += m.at(x, y)[0] == float(f + 1);
+    EXPECT_EQ(exact, size_t(m.width) * m.height) << "frame " << f;
+  }
+}
+
 class RestirGiMotion : public GpuTest, public ::testing::WithParamInterface<passes::BiasMode> {};
 
 // An orbiting camera (the --camera-path orbit of the front ends, one turn in 60 frames) over

@@ -37,9 +37,8 @@ ReprojectionTaps reprojectionTaps(ivec2 pixel, vec3 position, vec3 normal, uint 
                                   float depthTolerance, float normalCosTolerance) {
   ReprojectionTaps t;
   t.count = 0;
-  // Static surfaces: the depth last frame's camera saw this point at. (A moving instance also
-  // moved along the view direction; the relative tolerance absorbs moderate speeds.)
-  float expectedDepth = cameraLinearDepth(uFrame.prevCamera, position);
+  // The depth last frame's camera saw this point at (a moving instance's motion undone).
+  float expectedDepth = gbufferExpectedPrevDepth(position, instance);
   if (!(expectedDepth > 0.0)) return t;
   // The history holds pixel areas (texel q covers q + [0, 1)^2), so the lookup is where this
   // pixel's centre was: the motion vector is measured from the jittered sample, but over a

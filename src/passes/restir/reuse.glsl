@@ -58,7 +58,8 @@ bool reusable(GSurface a, float expectedDepth, GSurface b) {
 // balance heuristic keeps W bounded when the history's surface differs from this one (camera
 // motion, jitter); with 1/Z such W fed back through the history and grew without bound.
 void temporalReuse(ivec2 pixel) {
-  GSurface s = loadSurface(pixel);
+  GBufferSurface g = gbufferSurface(pixel);
+  GSurface s = makeSurface(g, uFrame.camera.position);
   Reservoir cur = loadReservoir(pc.inputSlice, pixel);
   if (!surfaceValid(s)) {
     storeReservoir(pc.outputSlice, pixel, reservoirEmpty());
@@ -71,11 +72,11 @@ void temporalReuse(ivec2 pixel) {
   GSurface ps;
   if (pc.historyValid != 0u) {
     // This frame's sample position plus its motion: where the surface point was last frame.
-    vec2 prevPos = gbufferSamplePos(pixel) + gbufferMotion(pixel);
+    vec2 prevPos = gbufferSamplePos(pixel) + gbufferMotionOf(pixel, g.depth, g.instance);
     ivec2 pp = ivec2(floor(prevPos));
     if (inScreen(pp)) {
       ps = loadPrevSurface(pp);
-      float expectedDepth = cameraLinearDepth(uFrame.prevCamera, s.position);
+      float expectedDepth = gbufferExpectedPrevDepth(g);
       if (expectedDepth > 0.0 && reusable(s, expectedDepth, ps)) {
         prev = loadReservoir(pc.historySlice, pp);
         prev.M = min(prev.M, pc.temporalCap * max(cur.M, 1.0));
