@@ -155,25 +155,42 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
   return powerHeuristic(bsdfPdfValue, boost * sourceSolidAnglePdf(source, env, uLights.lights[env], 0.0, 1.0, wi));
 }
 
+// What the first BRDF ray of pathRadianceFromSecondVertex found (ReSTIR GI's sample point x_s).
+struct PathFirstBounce {
+  bool hit;        // the ray found a surface x_2 (else the rest is unset)
+  vec3 position;   // x_2, world
+  vec3 geoNormal;  // x_2's geometric normal, unit, on the side the ray arrived from
+  float pdf;       // the first direction's BRDF sampling density at v (solid angle)
+  vec3 weight;     // f |n.w| / pdf of that direction
+};
+
 // The radiance a path starting at vertex x_1 = v (the primary hit) brings back towards
 // v.viewDir, over paths of 1 .. pc.maxBounces reflections, counting only paths of at least
 // `firstCounted` reflections (the indirect pass passes 2: the direct-lighting pass owns paths
 // of 1 reflection; the reference passes 1). Vertex x_k contributes next-event estimation
 // (paths of k reflections) and the emission its BRDF ray hits (also k reflections, MIS'd), so
 // the last vertex x_N still traces its BRDF ray, for emission only.
-// Russian roulette before continuing from x_k, k >= pc.rrStart, on the path throughput times
-// `rrScale`: the throughput of the vertices before v that this estimate leaves out (1 when v is
-// the primary hit; ReSTIR GI's first-bounce weight at x_v, so that its paths from x_s end where
-// the path tracer's do). Any survival probability keeps the estimate unbiased; this one spends
-// rays where they carry to the pixel.
+// Russian roulette before continuing from x_k, k >= pc.rrStart, on the full path throughput
+// from v. Any survival probability keeps the estimate unbiased; this one spends rays where they
+// carry to the pixel.
 // With pc.directMisSource set (the indirect pass, firstCounted = 2), the emission the first
 // BRDF ray finds (paths of 1 reflection) is returned in `oneReflection`, weighted by the power
 // heuristic against the direct pass's light sampling (shade.rgen applies the complement).
-vec3 pathRadiance(PathVertex v, uint firstCounted, vec3 rrScale, inout Rng rng, out vec3 oneReflection) {
+// fromSecondVertex (ReSTIR GI's initial sample, with firstCounted = 2): the radiance returned is
+// L_o(x_2) towards v, the throughput counted from x_2 on (the first bounce's weight is left out
+// and returned in `first`, with where it hit); the rays, the roulette and the contribution clamp
+// (which then sees the throughput from x_2 on) are otherwise the indirect pass's, same numbers in
+// the same order. One loop for both, so a raygen shader keeps only the loop's state live across
+// its traces (the NVIDIA implementation spills what is live across traceRayEXT).
+vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, inout Rng rng, out vec3 oneReflection,
+                      out PathFirstBounce first) {
   vec3 radiance = vec3(0.0);
   oneReflection = vec3(0.0);
+  first.hit = false;
+  first.pdf = 0.0;
   bool misDirect = firstCounted == 2u && pc.directMisSource != kInvalidLight;
-  vec3 throughput = vec3(1.0);
+  vec3 throughput = vec3(1.0);  // from x_2 on when fromSecondVertex, else from v
+  vec3 rrScale = vec3(1.0);     // the first bounce's weight when fromSecondVertex (throughput * rrScale: from v)
   for (uint depth = 1u; depth <= pc.maxBounces; ++depth) {
     if (depth >= firstCounted) radiance += clampContribution(throughput * nextEventEstimate(v, rng));
     if (depth >= pc.rrStart) {
@@ -186,14 +203,22 @@ vec3 pathRadiance(PathVertex v, uint firstCounted, vec3 rrScale, inout Rng rng, 
     // Directions below the geometric surface cannot leave it (the light side test of
     // evaluateLightSample rejects the same ones).
     if (!(bs.pdf > 0.0) || dot(v.geoNormal, bs.wi) <= 0.0) break;
-    throughput *= bs.weight;
+    vec3 stepWeight = bs.weight;  // what this bounce multiplies into the path from v
+    if (depth == 1u && fromSecondVertex) {
+      rrScale = bs.weight;
+      first.pdf = bs.pdf;
+      first.weight = bs.weight;
+    } else {
+      throughput *= bs.weight;
+      stepWeight = throughput;
+    }
     if (!traceBounce(v, bs.wi)) {
       // Escaped: the environment's radiance, MIS-weighted against its next-event estimate.
       if (pc.environmentLight != kInvalidLight) {
-        vec3 le = throughput * environmentRadiance(bs.wi);
-        if (depth >= firstCounted) radiance += clampContribution(le * environmentWeightFor(pc.source, 1.0, bs.pdf, bs.wi));
+        vec3 le = environmentRadiance(bs.wi);
+        if (depth >= firstCounted) radiance += clampContribution(throughput * le * environmentWeightFor(pc.source, 1.0, bs.pdf, bs.wi));
         if (depth == 1u && misDirect) {
-          oneReflection = le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi);
+          oneReflection = stepWeight * le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi);
         }
       }
       break;
@@ -208,14 +233,31 @@ vec3 pathRadiance(PathVertex v, uint firstCounted, vec3 rrScale, inout Rng rng, 
     if (depth == 1u && misDirect && emits) {
       float w = emissionWeightFor(pc.directMisSource, pc.directMisBoost, emitterLightIndex(hit), bs.pdf, hit.hitT,
                                   abs(dot(h.geoNormal, bs.wi)));
-      oneReflection = throughput * h.emission * w;
+      oneReflection = stepWeight * h.emission * w;
+    }
+    if (depth == 1u && fromSecondVertex) {
+      first.hit = true;
+      first.position = h.position;
+      first.geoNormal = h.geoNormal;
     }
     // The emission just found closes a path of `depth` reflections, the last this loop may count.
     if (depth == pc.maxBounces) break;
     v = vertexFromHit(h, bs.wi);
-    if (max(throughput.x, max(throughput.y, throughput.z)) <= 0.0) break;
+    vec3 full = throughput * rrScale;
+    if (max(full.x, max(full.y, full.z)) <= 0.0) break;
   }
   return radiance;
+}
+
+vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneReflection) {
+  PathFirstBounce unused;
+  return pathRadianceImpl(v, firstCounted, false, rng, oneReflection, unused);
+}
+
+// ReSTIR GI's initial sample (see pathRadianceImpl): L_o(x_2) over paths of 2 .. pc.maxBounces
+// reflections from v, and the first bounce in `first`.
+vec3 pathRadianceFromSecondVertex(PathVertex v, inout Rng rng, out vec3 oneReflection, out PathFirstBounce first) {
+  return pathRadianceImpl(v, 2u, true, rng, oneReflection, first);
 }
 
 #endif

@@ -49,16 +49,7 @@ void IndirectPass::record(render::FrameContext& frame) {
   }
   m_cleared = false;
   const auto scope = frame.timer.scope(frame.cmd, "indirect");
-  shared::PathTracingConstants c = pathTracingConstants(
-      m_resources.scene.lights(), frame.settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll);
-  c.candidates = std::max(1u, settings.candidates);
-  c.maxBounces = settings.bounces;
-  c.rrStart = std::max(2u, settings.rrStart);
-  c.clampMax = settings.clamp;
-  c.frameIndex = frame.frameIndex;
-  c.seed = frame.settings.seed;
-  c.directMisSource = frame.directMis.enabled ? frame.directMis.source : shared::kInvalidLight;
-  c.directMisBoost = frame.directMis.lightBoost;
+  const shared::PathTracingConstants c = indirectPathConstants(m_resources, frame);
   m_pipeline->trace(frame.cmd, m_resources.sets(m_set.set()), &c, sizeof(c), m_resources.width(),
                     m_resources.height());
 }

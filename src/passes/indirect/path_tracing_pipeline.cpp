@@ -1,6 +1,9 @@
 // Shared path-tracing pipeline (path_tracing_pipeline.h).
 #include "passes/indirect/path_tracing_pipeline.h"
 
+#include <algorithm>
+
+#include "frame/renderer_settings.h"
 #include "shared/lights.h"
 #include "passes/restir/restir_io.h"
 
@@ -44,6 +47,22 @@ shared::PathTracingConstants pathTracingConstants(const render::GpuLights& light
   c.lobes = lobes;
   c.environmentLight = lights.list().environmentIndex;
   c.directMisSource = shared::kInvalidLight;
+  return c;
+}
+
+shared::PathTracingConstants indirectPathConstants(const render::PassResources& resources,
+                                                   const render::FrameContext& frame) {
+  const IndirectSettings& settings = frame.settings.indirect;
+  shared::PathTracingConstants c = pathTracingConstants(
+      resources.scene.lights(), frame.settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll);
+  c.candidates = std::max(1u, settings.candidates);
+  c.maxBounces = settings.bounces;
+  c.rrStart = std::max(2u, settings.rrStart);
+  c.clampMax = settings.clamp;
+  c.frameIndex = frame.frameIndex;
+  c.seed = frame.settings.seed;
+  c.directMisSource = frame.directMis.enabled ? frame.directMis.source : shared::kInvalidLight;
+  c.directMisBoost = frame.directMis.lightBoost;
   return c;
 }
 

@@ -115,7 +115,6 @@ void RestirGiPass::record(render::FrameContext& frame) {
   const VkCommandBuffer cmd = frame.cmd;
   if (!allocated()) allocate(cmd);
   const render::RendererSettings& settings = frame.settings;
-  const IndirectSettings& indirect = settings.indirect;
   const uint32_t w = m_resources.width(), h = m_resources.height();
   const std::vector<VkDescriptorSet> sets = m_resources.sets(m_set.set());
   auto barrier = [&] {
@@ -124,19 +123,9 @@ void RestirGiPass::record(render::FrameContext& frame) {
   };
 
   {
-    // The path from x_s on has one reflection less than the path from the pixel: x_s is the
-    // path tracer's vertex 1, so bounces and the roulette start shift by one.
+    // The indirect pass's path (gi_initial.rgen traces it from the pixel, as indirect.rgen does).
     const auto scope = frame.timer.scope(cmd, "gi-initial");
-    shared::PathTracingConstants p =
-        pathTracingConstants(m_resources.scene.lights(), settings.direct.lambertOnly ? shared::kLobeDiffuse : shared::kLobesAll);
-    p.candidates = std::max(1u, indirect.candidates);
-    p.maxBounces = indirect.bounces - 1;
-    p.rrStart = std::max(2u, indirect.rrStart) - 1;
-    p.clampMax = indirect.clamp;
-    p.frameIndex = frame.frameIndex;
-    p.seed = settings.seed;
-    p.directMisSource = frame.directMis.enabled ? frame.directMis.source : shared::kInvalidLight;
-    p.directMisBoost = frame.directMis.lightBoost;
+    shared::PathTracingConstants p = indirectPathConstants(m_resources, frame);
     p.giOutputSlice = m_parity;
     m_initial->trace(cmd, m_resources.sets(m_set.set()), &p, sizeof(p), w, h);
     barrier();
