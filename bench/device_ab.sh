@@ -21,8 +21,14 @@ declare -A CONFIG=(
   [default_direct]="--scene builtin:default --indirect off"
   [ml_1m]="--scene builtin:many-lights --lights 1000000"
   [ml_1m_direct]="--scene builtin:many-lights --lights 1000000 --indirect off"
+  [default_gi]="--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf"
+  [cornell_gi]="--scene ${SHARED:-../shared}/scenes/CornellBox/glTF/cornellBox.gltf --indirect restir-gi --gi-bias biased"
+  [cornell_path]="--scene ${SHARED:-../shared}/scenes/CornellBox/glTF/cornellBox.gltf --indirect path"
 )
-for name in default default_svgf default_direct ml_1m ml_1m_direct; do
+# The default set; default_gi, cornell_gi and cornell_path (ReSTIR GI against the path tracer,
+# CornellBox from $SHARED/scenes) run when named.
+for name in default default_svgf default_direct ml_1m ml_1m_direct default_gi cornell_gi cornell_path; do
+  case $name in default_gi|cornell_*) [[ " $WANT " == *" $name "* ]] || continue ;; esac
   [ "$WANT" = all ] || [[ " $WANT " == *" $name "* ]] || continue
   for run in A1 B A2; do
     bin=$A; [ "$run" = B ] && bin=$B

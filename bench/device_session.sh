@@ -7,7 +7,8 @@
 #
 #   usage: OUT=dir bench/device_session.sh STAGE...
 #   stages:
-#     ab            bench/device_ab.sh .gpu/restir-before .gpu/restir-headless (FRAMES=100)
+#     ab            bench/device_ab.sh .gpu/restir-before .gpu/restir-headless (FRAMES=100; env
+#                   AB_CONFIGS: its configurations, default all)
 #     limits        bench --trace-limits on builtin:default and many-lights 1M / 3.4M
 #     frame         bench of the full frame: builtin:default with --indirect path / restir-gi,
 #                   with and without SVGF, and many-lights 1M with restir-gi
@@ -91,7 +92,7 @@ for stage in "$@"; do
   case $stage in
     ab)
       mkdir -p "$OUT/ab"
-      OUT="$OUT/ab" FRAMES=100 timeout 300 bench/device_ab.sh .gpu/restir-before "$BIN" > "$OUT/ab/table.txt" 2>&1
+      OUT="$OUT/ab" FRAMES=100 timeout 300 bench/device_ab.sh .gpu/restir-before "$BIN" "${AB_CONFIGS:-all}" > "$OUT/ab/table.txt" 2>&1
       cat "$OUT/ab/table.txt" >> "$SUMMARY" ;;
     limits)
       bench_runs limits 120 100 "default|--trace-limits --scene builtin:default" \
