@@ -155,15 +155,6 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
   return powerHeuristic(bsdfPdfValue, boost * sourceSolidAnglePdf(source, env, uLights.lights[env], 0.0, 1.0, wi));
 }
 
-// What the first BRDF ray of pathRadianceFromSecondVertex found (ReSTIR GI's sample point x_s).
-struct PathFirstBounce {
-  bool hit;        // the ray found a surface x_2 (else the rest is unset)
-  vec3 position;   // x_2, world
-  vec3 geoNormal;  // x_2's geometric normal, unit, on the side the ray arrived from
-  float pdf;       // the first direction's BRDF sampling density at v (solid angle)
-  vec3 weight;     // f |n.w| / pdf of that direction
-};
-
 // The radiance a path starting at vertex x_1 = v (the primary hit) brings back towards
 // v.viewDir, over paths of 1 .. pc.maxBounces reflections, counting only paths of at least
 // `firstCounted` reflections (the indirect pass passes 2: the direct-lighting pass owns paths
@@ -177,17 +168,17 @@ struct PathFirstBounce {
 // BRDF ray finds (paths of 1 reflection) is returned in `oneReflection`, weighted by the power
 // heuristic against the direct pass's light sampling (shade.rgen applies the complement).
 // fromSecondVertex (ReSTIR GI's initial sample, with firstCounted = 2): the radiance returned is
-// L_o(x_2) towards v, the throughput counted from x_2 on (the first bounce's weight is left out
-// and returned in `first`, with where it hit); the rays, the roulette and the contribution clamp
-// (which then sees the throughput from x_2 on) are otherwise the indirect pass's, same numbers in
-// the same order. One loop for both, so a raygen shader keeps only the loop's state live across
-// its traces (the NVIDIA implementation spills what is live across traceRayEXT).
+// L_o(x_2) towards v, the throughput counted from x_2 on (the first bounce's weight is left
+// out); where the first BRDF ray lands, the includer's PATH_FIRST_BOUNCE(position, geoNormal,
+// pdf) is called and firstHit set. The rays, the roulette and the contribution clamp (which then
+// sees the throughput from x_2 on) are otherwise the indirect pass's, same numbers in the same
+// order. One loop for both, and the first bounce handed out as soon as it is known, so the
+// raygen shader keeps no more than the loop's state live across its traces.
 vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, inout Rng rng, out vec3 oneReflection,
-                      out PathFirstBounce first) {
+                      out bool firstHit) {
   vec3 radiance = vec3(0.0);
   oneReflection = vec3(0.0);
-  first.hit = false;
-  first.pdf = 0.0;
+  firstHit = false;
   bool misDirect = firstCounted == 2u && pc.directMisSource != kInvalidLight;
   vec3 throughput = vec3(1.0);  // from x_2 on when fromSecondVertex, else from v
   vec3 rrScale = vec3(1.0);     // the first bounce's weight when fromSecondVertex (throughput * rrScale: from v)
@@ -206,8 +197,6 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
     vec3 stepWeight = bs.weight;  // what this bounce multiplies into the path from v
     if (depth == 1u && fromSecondVertex) {
       rrScale = bs.weight;
-      first.pdf = bs.pdf;
-      first.weight = bs.weight;
     } else {
       throughput *= bs.weight;
       stepWeight = throughput;
@@ -236,9 +225,10 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
       oneReflection = stepWeight * h.emission * w;
     }
     if (depth == 1u && fromSecondVertex) {
-      first.hit = true;
-      first.position = h.position;
-      first.geoNormal = h.geoNormal;
+      firstHit = true;
+#ifdef PATH_FIRST_BOUNCE
+      PATH_FIRST_BOUNCE(h.position, h.geoNormal, bs.pdf);
+#endif
     }
     // The emission just found closes a path of `depth` reflections, the last this loop may count.
     if (depth == pc.maxBounces) break;
@@ -250,14 +240,16 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
 }
 
 vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneReflection) {
-  PathFirstBounce unused;
+  bool unused;
   return pathRadianceImpl(v, firstCounted, false, rng, oneReflection, unused);
 }
 
+#ifdef PATH_FIRST_BOUNCE
 // ReSTIR GI's initial sample (see pathRadianceImpl): L_o(x_2) over paths of 2 .. pc.maxBounces
-// reflections from v, and the first bounce in `first`.
-vec3 pathRadianceFromSecondVertex(PathVertex v, inout Rng rng, out vec3 oneReflection, out PathFirstBounce first) {
-  return pathRadianceImpl(v, 2u, true, rng, oneReflection, first);
+// reflections from v; PATH_FIRST_BOUNCE receives x_2.
+vec3 pathRadianceFromSecondVertex(PathVertex v, inout Rng rng, out vec3 oneReflection, out bool firstHit) {
+  return pathRadianceImpl(v, 2u, true, rng, oneReflection, firstHit);
 }
+#endif
 
 #endif

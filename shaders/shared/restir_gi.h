@@ -30,9 +30,8 @@ struct GiReservoir {
 // Storage form, 32 bytes (wSum is only needed while streaming): the position, targetPdf and W in
 // fp32 (reconnection needs the exact point; W and pHat enter every later weight), the normal
 // octahedral in snorm16 x 2 (shared/gbuffer_pack.h), the radiance in half floats (clamped to
-// 65504) and M as a half (exact for integers up to 2048). gi_initial.rgen rounds normal and
-// radiance to these (giQuantizeNormal, giQuantizeRadiance) before it evaluates the sample, so
-// what is stored is exactly the sample that was weighed.
+// 65504) and M as a half (exact for integers up to 2048). gi-initial's sample is weighed from its
+// storage form (giFinalizeRaw), so what is stored is exactly the sample that was weighed.
 struct PackedGiReservoir {
   vec3 position;
   float targetPdf;
@@ -41,14 +40,6 @@ struct PackedGiReservoir {
   uint radianceBM;     // half radiance.b | half M << 16
   float W;
 };
-
-RT_FN vec3 giQuantizeNormal(vec3 n) { return gbufferUnpackUnitVector(gbufferPackUnitVector(n)); }
-// Non-finite radiance stays as it is (unpacking rejects it); the rest is clamped to [0, 65504].
-RT_FN vec3 giQuantizeRadiance(vec3 l) {
-  vec3 c = clamp(l, vec3(0.0f), vec3(kGBufferHalfMax));
-  vec2 rg = unpackHalf2x16(packHalf2x16(vec2(c.x, c.y)));
-  return vec3(rg.x, rg.y, unpackHalf2x16(packHalf2x16(vec2(c.z, 0.0f))).x);
-}
 
 RT_FN GiReservoir giReservoirEmpty() {
   GiReservoir r;
@@ -90,17 +81,24 @@ RT_FN void giReservoirFinalize(RT_INOUT(GiReservoir) r, float normalizer) {
   if (!isFiniteFloat(r.W)) r.W = 0.0f;
 }
 
+// The radiance and M fields of the storage form (radianceRG, radianceBM). Non-finite values
+// are stored as negative halves, so unpacking still rejects them.
+RT_FN uvec2 giPackRadianceM(vec3 radiance, float M) {
+  vec3 l = min(radiance, vec3(kGBufferHalfMax));
+  if (!(isFiniteFloat(radiance.x) && isFiniteFloat(radiance.y) && isFiniteFloat(radiance.z))) l = vec3(-1.0f);
+  float m = isFiniteFloat(M) ? min(M, kGBufferHalfMax) : -1.0f;
+  return uvec2(packHalf2x16(vec2(l.x, l.y)),
+               (packHalf2x16(vec2(l.z, 0.0f)) & 0xFFFFu) | (packHalf2x16(vec2(m, 0.0f)) << 16u));
+}
+
 RT_FN PackedGiReservoir giReservoirPack(GiReservoir r) {
   PackedGiReservoir p;
   p.position = r.position;
   p.targetPdf = r.targetPdf;
   p.normal = gbufferPackUnitVector(r.normal);
-  // Non-finite values are kept as non-finite halves, so unpacking still rejects them.
-  vec3 l = min(r.radiance, vec3(kGBufferHalfMax));
-  if (!(isFiniteFloat(r.radiance.x) && isFiniteFloat(r.radiance.y) && isFiniteFloat(r.radiance.z))) l = vec3(-1.0f);
-  p.radianceRG = packHalf2x16(vec2(l.x, l.y));
-  float m = isFiniteFloat(r.M) ? min(r.M, kGBufferHalfMax) : -1.0f;
-  p.radianceBM = (packHalf2x16(vec2(l.z, 0.0f)) & 0xFFFFu) | (packHalf2x16(vec2(m, 0.0f)) << 16u);
+  uvec2 l = giPackRadianceM(r.radiance, r.M);
+  p.radianceRG = l.x;
+  p.radianceBM = l.y;
   p.W = r.W;
   return p;
 }
@@ -222,6 +220,30 @@ RT_FN float giTarget(GiReceiver q, GiReservoir r, uint lobes) {
 // inputs' targets are compared by the MIS weights (the reconnection shift is the identity there).
 RT_FN float giTargetArea(GiReceiver q, GiReservoir r, uint lobes) {
   return giTarget(q, r, lobes) * giGeometryTerm(q.position, r.position, r.normal);
+}
+
+// gi-initial's raw sample (gi_initial.rgen), before gi-finalize (gi_finalize.comp) weighs it at
+// its receiver: the storage form with M = 1 and targetPdf = kGiRawSample, W = the source pdf
+// (x_s found), or targetPdf = kGiRawNone (the first ray found nothing). Two stages, so that the
+// shader tracing the path carries none of the target's evaluation: in the raygen shader that
+// evaluation and the packing made the whole pass 45 % slower on the H100 (docs/performance.md).
+RT_CONST float kGiRawSample = -1.0f;
+RT_CONST float kGiRawNone = -2.0f;
+
+// The initial reservoir of raw sample `raw` at its receiver q: one candidate from the source
+// density stored in W (solid angle at q), target pHat_q of the stored (rounded) sample; empty
+// with M = 1 without a sample or with zero or non-finite radiance (giInitialReservoir).
+RT_FN GiReservoir giFinalizeRaw(PackedGiReservoir raw, GiReceiver q, uint lobes) {
+  GiReservoir none = giReservoirEmpty();
+  none.M = 1.0f;
+  if (raw.targetPdf != kGiRawSample) return none;
+  const float sourcePdf = raw.W;
+  raw.targetPdf = 0.0f;  // unpacking checks the rest: position, normal, radiance
+  raw.W = 0.0f;
+  GiReservoir s = giReservoirUnpack(raw);
+  if (!(max(s.radiance.x, max(s.radiance.y, s.radiance.z)) > 0.0f)) return none;
+  const float target = max(luminance(giContribution(q, s.position, s.normal, s.radiance, lobes)), 0.0f);
+  return giInitialReservoir(s.position, s.normal, s.radiance, target, sourcePdf);
 }
 
 // Streams input reservoir `src`, drawn at receiver `from`, into dst at receiver `to` with MIS

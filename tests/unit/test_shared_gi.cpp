@@ -115,8 +115,9 @@ TEST(SharedGi, ShiftValidityIsSymmetricAndRejectsShortGrazingAndBackFacingReconn
   EXPECT_GT(invalid, 100);
 }
 
-// The 32-byte storage form keeps a sample that gi_initial.rgen rounded to it (giQuantizeNormal,
-// giQuantizeRadiance) bit for bit, and rejects non-finite or negative values on the way back.
+// The 32-byte storage form keeps a sample that went through it once bit for bit (what
+// gi-finalize weighs is what later stages read), clamps radiance to the half range, and rejects
+// non-finite or negative values on the way back.
 TEST(SharedGi, StorageFormIs32BytesAndUnpackDropsNonFiniteReservoirs) {
   static_assert(sizeof(PackedGiReservoir) == 32);
   static_assert(offsetof(PackedGiReservoir, targetPdf) == 12 && offsetof(PackedGiReservoir, W) == 28);
@@ -135,10 +136,12 @@ TEST(SharedGi, StorageFormIs32BytesAndUnpackDropsNonFiniteReservoirs) {
   std::mt19937 gen(17);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int i = 0; i < 1000; ++i) {
-    GiReservoir q = r;
-    q.normal = giQuantizeNormal(normalize(vec3(u(gen), u(gen), u(gen) + 1e-3f)));
-    q.radiance = giQuantizeRadiance(vec3(std::ldexp(u(gen) + 1.0f, int(gen() % 40) - 20), 0.1f * (u(gen) + 1.0f), 3e5f));
-    q.M = float(gen() % 2048u) * 0.5f;
+    GiReservoir raw = r;
+    raw.normal = normalize(vec3(u(gen), u(gen), u(gen) + 1e-3f));
+    raw.radiance = vec3(std::ldexp(u(gen) + 1.0f, int(gen() % 40) - 20), 0.1f * (u(gen) + 1.0f), 3e5f);
+    raw.M = float(gen() % 2048u) * 0.5f;
+    const GiReservoir q = giReservoirUnpack(giReservoirPack(raw));
+    ASSERT_TRUE(giReservoirHasSample(q)) << i;
     const GiReservoir b = giReservoirUnpack(giReservoirPack(q));
     ASSERT_EQ(b.normal, q.normal) << i;
     ASSERT_EQ(b.radiance, q.radiance) << i;
@@ -161,6 +164,53 @@ TEST(SharedGi, StorageFormIs32BytesAndUnpackDropsNonFiniteReservoirs) {
   const GiReservoir empty = giInitialReservoir(vec3(0.0f), vec3(0, 0, 1), vec3(1.0f), 0.0f, 1.0f);
   EXPECT_FALSE(giReservoirHasSample(empty));
   EXPECT_EQ(empty.M, 1.0f);
+}
+
+// gi-finalize's reservoir from gi-initial's raw sample: one candidate whose W is 1 / the
+// source pdf and whose target is pHat of the sample as stored (the rounded normal and radiance,
+// so a later stage that reads it back evaluates the same pHat); M = 1 and no sample where the
+// first ray found nothing or the radiance is zero or not finite.
+TEST(SharedGi, FinalizedRawSampleIsTheInitialReservoirOfItsStoredForm) {
+  GiReceiver q;
+  q.position = vec3(0.0f);
+  q.geoNormal = vec3(0, 0, 1);
+  q.viewDir = normalize(vec3(0.3f, 0.0f, 1.0f));
+  q.shading.normal = normalize(vec3(0.1f, 0.0f, 1.0f));
+  q.shading.baseColor = vec3(0.7f, 0.5f, 0.3f);
+  q.shading.roughness = 0.4f;
+  q.shading.metalness = 0.2f;
+  auto raw = [](vec3 position, vec3 normal, vec3 radiance, float sourcePdf, float marker) {
+    PackedGiReservoir p{};
+    p.position = position;
+    p.normal = gbufferPackUnitVector(normal);
+    const uvec2 l = giPackRadianceM(radiance, 1.0f);
+    p.radianceRG = l.x;
+    p.radianceBM = l.y;
+    p.W = sourcePdf;
+    p.targetPdf = marker;
+    return p;
+  };
+  const vec3 xs(0.4f, -0.2f, 1.5f), ns = normalize(vec3(0.2f, 0.1f, -1.0f)), L(0.123456f, 2.34567f, 1e-3f);
+  const GiReservoir r = giFinalizeRaw(raw(xs, ns, L, 0.8f, kGiRawSample), q, kLobesAll);
+  ASSERT_TRUE(giReservoirValid(r));
+  EXPECT_EQ(r.M, 1.0f);
+  EXPECT_FLOAT_EQ(r.W, 1.0f / 0.8f);
+  EXPECT_EQ(r.position, xs);
+  EXPECT_NE(r.radiance, L) << "the radiance is the stored half-float one";
+  const GiReservoir stored = giReservoirUnpack(giReservoirPack(r));
+  EXPECT_EQ(stored.radiance, r.radiance);
+  EXPECT_EQ(stored.normal, r.normal);
+  EXPECT_EQ(r.targetPdf, giTarget(q, stored, kLobesAll)) << "pHat of the stored sample";
+  EXPECT_NEAR(r.targetPdf, luminance(giContribution(q, xs, ns, L, kLobesAll)), 1e-3f * r.targetPdf);
+  EXPECT_FLOAT_EQ(r.wSum, r.targetPdf / 0.8f);
+  for (const PackedGiReservoir& p :
+       {raw(xs, ns, L, 0.8f, kGiRawNone), raw(xs, ns, vec3(0.0f), 0.8f, kGiRawSample),
+        raw(xs, ns, vec3(1.0f, std::nanf(""), 1.0f), 0.8f, kGiRawSample),
+        raw(xs, ns, L, 0.0f, kGiRawSample), raw(xs, -ns, L, 0.8f, kGiRawSample)}) {
+    const GiReservoir e = giFinalizeRaw(p, q, kLobesAll);
+    EXPECT_FALSE(giReservoirValid(e));
+    EXPECT_EQ(e.M, 1.0f) << "the candidate counts";
+  }
 }
 
 // ---- Unbiasedness on a toy problem ------------------------------------------------------------

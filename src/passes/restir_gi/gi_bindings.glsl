@@ -31,4 +31,47 @@ void storeGiReservoir(uint slice, ivec2 p, GiReservoir r) {
   uGiReservoirs.r[slice * giPixelCount() + giPixelIndex(p)] = giReservoirPack(r);
 }
 
+// gi-initial's raw sample (shared/restir_gi.h kGiRawSample), in two writes: where the first
+// bounce landed and its source pdf, as soon as the path tracer finds it (so none of it stays live
+// across the rest of the path's traces), and then L_o(x_s) with the marker.
+void storeGiRawHit(uint slice, ivec2 p, vec3 position, vec3 normal, float sourcePdf) {
+  uint i = slice * giPixelCount() + giPixelIndex(p);
+  uGiReservoirs.r[i].position = position;
+  uGiReservoirs.r[i].normal = gbufferPackUnitVector(normal);
+  uGiReservoirs.r[i].W = sourcePdf;
+}
+void storeGiRawRadiance(uint slice, ivec2 p, bool hit, vec3 radiance) {
+  uint i = slice * giPixelCount() + giPixelIndex(p);
+  uvec2 l = giPackRadianceM(radiance, 1.0);
+  uGiReservoirs.r[i].targetPdf = hit ? kGiRawSample : kGiRawNone;
+  uGiReservoirs.r[i].radianceRG = l.x;
+  uGiReservoirs.r[i].radianceBM = l.y;
+}
+
+// ---- Receivers ----------------------------------------------------------------------------------
+
+struct GiSurface {
+  GiReceiver r;
+  float depth;  // linear depth along its frame's camera (0 = no surface)
+};
+
+GiSurface makeGiSurface(GBufferSurface g, vec3 cameraPos) {
+  GiSurface s;
+  s.r.position = g.position;
+  s.depth = g.depth;
+  s.r.geoNormal = g.geoNormal;
+  s.r.viewDir = normalize(cameraPos - g.position);
+  s.r.shading.normal = g.normal;
+  s.r.shading.roughness = g.roughness;
+  s.r.shading.metalness = g.metalness;
+  s.r.shading.baseColor = g.baseColor;
+  return s;
+}
+
+GiSurface loadGiSurface(ivec2 p) { return makeGiSurface(gbufferSurface(p), uFrame.camera.position); }
+
+GiSurface loadPrevGiSurface(ivec2 p) { return makeGiSurface(gbufferPrevSurface(p), uFrame.prevGBufferCamera.position); }
+
+bool giSurfaceValid(GiSurface s) { return s.depth > 0.0; }
+
 #endif

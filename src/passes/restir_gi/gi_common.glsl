@@ -1,6 +1,6 @@
 // GLSL-only glue of the GI reuse and shading stages (gi_temporal.rgen, gi_spatial.rgen,
-// gi_shade.rgen): push constants, the receivers of this and last frame's G-buffer, the reuse
-// tests and visibility rays. The maths is in shared/restir_gi.h and shared/resampling.h.
+// gi_shade.rgen): push constants, the reuse tests and visibility rays (the receivers are
+// gi_bindings.glsl's). The maths is in shared/restir_gi.h and shared/resampling.h.
 #ifndef RESTIR_GI_COMMON_GLSL
 #define RESTIR_GI_COMMON_GLSL
 
@@ -16,32 +16,6 @@
 layout(push_constant, scalar) uniform GiPushBlock { RestirGiConstants pc; };
 
 layout(location = kPayloadShadow) rayPayloadEXT uint shadowVisible;
-
-// ---- Receivers ----------------------------------------------------------------------------------
-
-struct GiSurface {
-  GiReceiver r;
-  float depth;  // linear depth along its frame's camera (0 = no surface)
-};
-
-GiSurface makeGiSurface(GBufferSurface g, vec3 cameraPos) {
-  GiSurface s;
-  s.r.position = g.position;
-  s.depth = g.depth;
-  s.r.geoNormal = g.geoNormal;
-  s.r.viewDir = normalize(cameraPos - g.position);
-  s.r.shading.normal = g.normal;
-  s.r.shading.roughness = g.roughness;
-  s.r.shading.metalness = g.metalness;
-  s.r.shading.baseColor = g.baseColor;
-  return s;
-}
-
-GiSurface loadGiSurface(ivec2 p) { return makeGiSurface(gbufferSurface(p), uFrame.camera.position); }
-
-GiSurface loadPrevGiSurface(ivec2 p) { return makeGiSurface(gbufferPrevSurface(p), uFrame.prevGBufferCamera.position); }
-
-bool giSurfaceValid(GiSurface s) { return s.depth > 0.0; }
 
 // The reuse heuristic: b's depth within depthThreshold (relative) of expectedDepth and its
 // shading normal within the angle of a's.

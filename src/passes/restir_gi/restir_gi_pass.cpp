@@ -6,6 +6,7 @@
 
 #include "frame/renderer_settings.h"
 #include "passes/indirect/path_tracing_pipeline.h"
+#include "passes/restir/restir_io.h"
 #include "shared/brdf.h"
 #include "shared/rng.h"
 
@@ -23,6 +24,9 @@ const uint32_t kSpatial[] =
     ;
 const uint32_t kShade[] =
 #include "gi_shade_rgen.inc"
+    ;
+const uint32_t kFinalize[] =
+#include "gi_finalize_comp.inc"
     ;
 const uint32_t kShadowMiss[] =
 #include "shadow_rmiss.inc"
@@ -59,7 +63,7 @@ void RestirGiPass::allocate(VkCommandBuffer cmd) {
                       "gi debug");
   vk::transitionImage(cmd, m_debug.handle(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
 
-  const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR;
+  const VkShaderStageFlags stages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
   m_set = vk::DescriptorSet(ctx,
                             {
                                 {shared::kGiBindingReservoirs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages},
@@ -91,6 +95,8 @@ void RestirGiPass::allocate(VkCommandBuffer cmd) {
   m_temporal = visibilityPipeline(vk::spirv(kTemporal), "gi temporal");
   m_spatial = visibilityPipeline(vk::spirv(kSpatial), "gi spatial");
   m_shade = visibilityPipeline(vk::spirv(kShade), "gi shade");
+  m_finalize = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kFinalize), m_resources.setLayouts(m_set.layout()),
+                                                     uint32_t(sizeof(shared::RestirGiConstants)), "gi finalize");
 }
 
 shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings& settings, uint32_t frameIndex) const {
@@ -122,16 +128,23 @@ void RestirGiPass::record(render::FrameContext& frame) {
     vk::memoryBarrier(cmd, stage, VK_ACCESS_SHADER_WRITE_BIT, stage, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
   };
 
+  shared::RestirGiConstants c = constants(settings, frame.frameIndex);
   {
-    // The indirect pass's path (gi_initial.rgen traces it from the pixel, as indirect.rgen does).
+    // The indirect pass's path (gi_initial.rgen traces it from the pixel, as indirect.rgen does),
+    // then its raw samples weighed at their receivers (gi_finalize.comp): one scope, the initial
+    // sampling.
     const auto scope = frame.timer.scope(cmd, "gi-initial");
     shared::PathTracingConstants p = indirectPathConstants(m_resources, frame);
     p.giOutputSlice = m_parity;
-    m_initial->trace(cmd, m_resources.sets(m_set.set()), &p, sizeof(p), w, h);
-    barrier();
+    m_initial->trace(cmd, sets, &p, sizeof(p), w, h);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_ACCESS_SHADER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    c.outputSlice = m_parity;
+    const uint32_t groups = shared::kComputeGroupSize;
+    m_finalize->dispatch(cmd, sets, &c, sizeof(c), (w + groups - 1) / groups, (h + groups - 1) / groups);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
   }
-
-  shared::RestirGiConstants c = constants(settings, frame.frameIndex);
   uint32_t slice = m_parity;  // restir_gi_io.h: the two slices by parity
   const bool temporal = settings.restirGi.temporal();
   if (frame.historyCut) m_historyValid = false;

@@ -50,6 +50,7 @@ class RestirGiPass : public render::Pass {
   vk::Image m_debug;
   vk::DescriptorSet m_set;
   std::unique_ptr<vk::RayTracingPipeline> m_initial, m_temporal, m_spatial, m_shade;
+  std::unique_ptr<vk::ComputePipeline> m_finalize;  // gi_finalize.comp, the second half of gi-initial
   bool m_historyValid = false;
   uint32_t m_parity = 0;
 };
