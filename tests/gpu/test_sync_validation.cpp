@@ -66,7 +66,10 @@ std::vector<Configuration> configurations() {
     s.direct.lightTiles = passes::LightTiles::On;
   });
   add("indirect off", [](render::RendererSettings& s) { s.indirect.mode = passes::IndirectMode::Off; });
-  add("restir gi", [](render::RendererSettings& s) { s.indirect.mode = passes::IndirectMode::RestirGi; });
+  add("restir gi unbiased", [](render::RendererSettings& s) {
+    s.indirect.mode = passes::IndirectMode::RestirGi;
+    s.restirGi.bias = passes::BiasMode::Unbiased;
+  });
   add("restir gi biased + svgf", [](render::RendererSettings& s) {
     s.indirect.mode = passes::IndirectMode::RestirGi;
     s.restirGi.bias = passes::BiasMode::Biased;

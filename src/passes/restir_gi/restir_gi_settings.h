@@ -13,7 +13,7 @@ namespace restir::passes {
 
 struct RestirGiSettings {
   ReuseMode reuse = ReuseMode::Spatiotemporal;
-  BiasMode bias = BiasMode::Unbiased;
+  BiasMode bias = BiasMode::Biased;  // the unbiased mode's error for half its time at 1080p (docs/quality.md)
   float temporalCap = 20.0f;             // history M <= temporalCap x current M
   float depthThreshold = 0.1f;           // relative depth difference for reuse (0.1 = 10 %)
   float normalThresholdDegrees = 25.0f;  // normal difference for reuse
