@@ -37,6 +37,12 @@ uint emitterLightIndex(PrimaryPayload p) {
   return uEmitters.e[triangleTable + p.primitiveId];
 }
 
+// Paths of one reflection go to the direct lighting (see pathRadianceImpl); without a
+// definition (the reference pass, which counts them itself) they are dropped.
+#ifndef PATH_ONE_REFLECTION
+#define PATH_ONE_REFLECTION(rgb)
+#endif
+
 // ---- Path vertices ----------------------------------------------------------------------------
 
 struct PathVertex {
@@ -165,8 +171,10 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
 // from v. Any survival probability keeps the estimate unbiased; this one spends rays where they
 // carry to the pixel.
 // With pc.directMisSource set (the indirect pass, firstCounted = 2), the emission the first
-// BRDF ray finds (paths of 1 reflection) is returned in `oneReflection`, weighted by the power
-// heuristic against the direct pass's light sampling (shade.rgen applies the complement).
+// BRDF ray finds (paths of 1 reflection), weighted by the power heuristic against the direct
+// pass's light sampling (shade.rgen applies the complement), goes to the includer's
+// PATH_ONE_REFLECTION(rgb) as soon as it is found (so it is not carried through the rest of
+// the path's traces); an includer that passes firstCounted = 2 must define it.
 // fromSecondVertex (ReSTIR GI's initial sample, with firstCounted = 2): the radiance returned is
 // L_o(x_2) towards v, the throughput counted from x_2 on (the first bounce's weight is left
 // out); where the first BRDF ray lands, the includer's PATH_FIRST_BOUNCE(position, geoNormal,
@@ -174,10 +182,8 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
 // sees the throughput from x_2 on) are otherwise the indirect pass's, same numbers in the same
 // order. One loop for both, and the first bounce handed out as soon as it is known, so the
 // raygen shader keeps no more than the loop's state live across its traces.
-vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, inout Rng rng, out vec3 oneReflection,
-                      out bool firstHit) {
+vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, inout Rng rng, out bool firstHit) {
   vec3 radiance = vec3(0.0);
-  oneReflection = vec3(0.0);
   firstHit = false;
   bool misDirect = firstCounted == 2u && pc.directMisSource != kInvalidLight;
   vec3 throughput = vec3(1.0);  // from x_2 on when fromSecondVertex, else from v
@@ -207,7 +213,7 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
         vec3 le = environmentRadiance(bs.wi);
         if (depth >= firstCounted) radiance += clampContribution(throughput * le * environmentWeightFor(pc.source, 1.0, bs.pdf, bs.wi));
         if (depth == 1u && misDirect) {
-          oneReflection = stepWeight * le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi);
+          PATH_ONE_REFLECTION(stepWeight * le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi));
         }
       }
       break;
@@ -222,7 +228,7 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
     if (depth == 1u && misDirect && emits) {
       float w = emissionWeightFor(pc.directMisSource, pc.directMisBoost, emitterLightIndex(hit), bs.pdf, hit.hitT,
                                   abs(dot(h.geoNormal, bs.wi)));
-      oneReflection = stepWeight * h.emission * w;
+      PATH_ONE_REFLECTION(stepWeight * h.emission * w);
     }
     if (depth == 1u && fromSecondVertex) {
       firstHit = true;
@@ -239,16 +245,16 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
   return radiance;
 }
 
-vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng, out vec3 oneReflection) {
+vec3 pathRadiance(PathVertex v, uint firstCounted, inout Rng rng) {
   bool unused;
-  return pathRadianceImpl(v, firstCounted, false, rng, oneReflection, unused);
+  return pathRadianceImpl(v, firstCounted, false, rng, unused);
 }
 
 #ifdef PATH_FIRST_BOUNCE
 // ReSTIR GI's initial sample (see pathRadianceImpl): L_o(x_2) over paths of 2 .. pc.maxBounces
 // reflections from v; PATH_FIRST_BOUNCE receives x_2.
-vec3 pathRadianceFromSecondVertex(PathVertex v, inout Rng rng, out vec3 oneReflection, out bool firstHit) {
-  return pathRadianceImpl(v, 2u, true, rng, oneReflection, firstHit);
+vec3 pathRadianceFromSecondVertex(PathVertex v, inout Rng rng, out bool firstHit) {
+  return pathRadianceImpl(v, 2u, true, rng, firstHit);
 }
 #endif
 

@@ -496,5 +496,38 @@ TEST_P(RealtimeConvergence, RestirPlusIndirectConvergesToReference) {
 INSTANTIATE_TEST_SUITE_P(Scenes, RealtimeConvergence, ::testing::Values("ManyLightsRoom", "CornellBox"),
                          [](const auto& p) { return std::string(p.param); });
 
+// The indirect passes compile their AOV writes (the indirect AOV and the one-reflection paths'
+// share of the direct AOV) only into the pipeline of a renderer that keeps those AOVs; the one
+// without them (what `bench` and the viewer run) must render the same image. builtin:default
+// (its glossy floor, the environment-free sky, the emitters the first bounce finds) with the
+// path tracer and with ReSTIR GI, three frames each: the colour images agree bit for bit.
+class IndirectAovVariants : public GpuTest {};
+
+TEST_F(IndirectAovVariants, PipelinesWithoutTheAovWritesRenderTheSameImage) {
+  const scene::Scene s = scene::loadScene("builtin:default");
+  for (const passes::IndirectMode mode : {passes::IndirectMode::Path, passes::IndirectMode::RestirGi}) {
+    render::RendererSettings rs;
+    rs.width = 64;
+    rs.height = 36;
+    rs.indirect.mode = mode;
+    ImageF colour[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      render::Renderer r(gpuContext(), s, rs, variant == 0 ? render::AovImages{} : render::AovImages::none());
+      for (uint32_t f = 0; f < 3; ++f) {
+        render::FrameInput in;
+        in.camera = in.prevCamera = s.cameras.at(0);
+        in.frameIndex = f;
+        r.render(in);
+      }
+      colour[variant] = r.readback(Aov::Color);
+    }
+    ASSERT_TRUE(allFinite(colour[0]));
+    EXPECT_GT(imageMean(colour[0]), 0.0);
+    size_t differ = 0;
+    for (size_t i = 0; i < colour[0].rgba.size(); ++i) differ += colour[0].rgba[i] != colour[1].rgba[i];
+    EXPECT_EQ(differ, 0u) << (mode == passes::IndirectMode::Path ? "path" : "restir-gi");
+  }
+}
+
 }  // namespace
 }  // namespace restir::test

@@ -11,6 +11,9 @@ namespace {
 const uint32_t kIndirect[] =
 #include "indirect_rgen.inc"
     ;
+const uint32_t kIndirectAovs[] =
+#include "indirect_aovs_rgen.inc"
+    ;
 
 }  // namespace
 
@@ -26,7 +29,10 @@ IndirectPass::IndirectPass(const render::PassResources& resources) : m_resources
   m_set.writeStorageImage(shared::kIndirectBindingLighting, resources.images.lighting().view());
   m_set.writeStorageImage(shared::kIndirectBindingIndirect, resources.images.indirect().view());
   m_set.writeStorageImage(shared::kIndirectBindingDirect, resources.images.direct().view());
-  m_pipeline = makePathTracingPipeline(resources, vk::spirv(kIndirect), m_set.layout(), "indirect");
+  // The shader with the AOV writes only for a renderer that keeps those AOVs (indirect.glsl).
+  const bool aovs = resources.aovs.direct || resources.aovs.indirect;
+  m_pipeline = makePathTracingPipeline(resources, aovs ? vk::spirv(kIndirectAovs) : vk::spirv(kIndirect), m_set.layout(),
+                                       "indirect");
 }
 
 IndirectPass::~IndirectPass() = default;

@@ -16,6 +16,9 @@ namespace {
 const uint32_t kInitial[] =
 #include "gi_initial_rgen.inc"
     ;
+const uint32_t kInitialAovs[] =
+#include "gi_initial_aovs_rgen.inc"
+    ;
 const uint32_t kTemporal[] =
 #include "gi_temporal_rgen.inc"
     ;
@@ -81,7 +84,9 @@ void RestirGiPass::allocate(VkCommandBuffer cmd) {
 
   // Initial sampling traces paths: the path tracer's pipeline (bounce and shadow misses, the
   // G-buffer's hit group). Reuse and shading trace visibility rays only.
-  m_initial = makePathTracingPipeline(m_resources, vk::spirv(kInitial), m_set.layout(), "gi initial");
+  // With the direct AOV's write only for a renderer that keeps that AOV (gi_initial.glsl).
+  m_initial = makePathTracingPipeline(m_resources, m_resources.aovs.direct ? vk::spirv(kInitialAovs) : vk::spirv(kInitial),
+                                      m_set.layout(), "gi initial");
   auto visibilityPipeline = [&](vk::SpirvCode raygen, const char* name) {
     vk::RayTracingPipelineDesc desc;
     desc.name = name;

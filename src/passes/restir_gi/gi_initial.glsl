@@ -1,0 +1,57 @@
+// ReSTIR GI initial sampling (Ouyang 2021, sec. 4.1), first half, the shader of
+// gi_initial.rgen and gi_initial_aovs.rgen: from each pixel's visible point x_v, the indirect
+// pass's path (glsl/path_tracing.glsl: its first BRDF-sampled bounce finds x_s, and from x_s on
+// next-event estimation and MIS at every vertex) gives L_o(x_s), the radiance of paths of 2+
+// reflections at x_v. The raw sample (x_s, n_s, L_o, source pdf = the BRDF sampling density at
+// x_v in solid angle) goes to the GI reservoirs; gi_finalize.comp weighs it at x_v (target
+// pHat = luminance(f |n.w| L_o), W = 1 / pdf: a one-candidate reservoir). The emission the first
+// ray hits (paths of one reflection) is the direct lighting's BRDF half, MIS-weighted against
+// the direct pass's light samples exactly as indirect.glsl does, and added to the lighting (and
+// with PASS_WRITES_AOVS, to the direct AOV) here.
+#extension GL_EXT_ray_tracing : require
+#include "passes/restir_gi/gi_bindings.glsl"
+
+// lighting (and the direct AOV) += `c`, the MIS-weighted emission the first BRDF ray found.
+void addOneReflection(vec3 c) {
+  if (!giFinite3(c)) return;
+  ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
+  vec4 lighting = imageLoad(uGiLighting, pixel);
+  imageStore(uGiLighting, pixel, toHalfRange(vec4(lighting.xyz + c, lighting.w)));
+#ifdef PASS_WRITES_AOVS
+  if (inImage(pixel, imageSize(uGiDirect))) {
+    vec4 direct = imageLoad(uGiDirect, pixel);
+    imageStore(uGiDirect, pixel, toHalfRange(vec4(direct.xyz + c, direct.w)));
+  }
+#endif
+}
+#define PATH_ONE_REFLECTION(rgb) addOneReflection(rgb)
+// x_s as soon as the first ray finds it; must precede path_tracing.glsl, whose push block gives `pc`.
+#define PATH_FIRST_BOUNCE(position, geoNormal, pdf) \
+  storeGiRawHit(pc.giOutputSlice, ivec2(gl_LaunchIDEXT.xy), position, geoNormal, pdf)
+#include "glsl/path_tracing.glsl"
+
+void main() {
+  ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
+  GBufferSurface g = gbufferSurface(pixel);
+  if (g.depth <= 0.0) {
+    storeGiReservoir(pc.giOutputSlice, pixel, giReservoirEmpty());
+    return;
+  }
+  PathVertex v;
+  v.position = g.position;
+  v.geoNormal = g.geoNormal;
+  v.viewDir = normalize(uFrame.camera.position - g.position);  // as the direct-lighting pass's GSurface
+  v.shading.normal = g.normal;
+  v.shading.roughness = g.roughness;
+  v.shading.metalness = g.metalness;
+  v.shading.baseColor = g.baseColor;
+
+  // The indirect pass's path, same numbers in the same order (pathRadianceFromSecondVertex): the
+  // first bounce, the next-event estimates and the Russian roulette (on the throughput from x_v)
+  // are the path tracer's, so --gi-reuse none traces the rays --indirect path does and renders
+  // its image up to the contribution clamp, which here sees the throughput from x_s on.
+  Rng rng = rngInit(uvec2(pixel), pc.frameIndex, pcgHash(pc.seed + kSeedIndirect));
+  bool hit;
+  vec3 radiance = pathRadianceFromSecondVertex(v, rng, hit);
+  storeGiRawRadiance(pc.giOutputSlice, pixel, hit, radiance);
+}
