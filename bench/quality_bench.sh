@@ -16,7 +16,8 @@
 #     --size WxH          resolution (default 1920x1080)
 #     --lavapipe          preset for CPU Vulkan: 320x180, 32 warm-up frames, moving frame 31,
 #                         256-frame / 256-spp references, each run under nice
-#     --scenes LIST       comma-separated subset of ml10k ml1m default mlroom small (default all)
+#     --scenes LIST       comma-separated subset of ml10k ml1m ml3m default mlroom small (default: all but
+#                         ml3m, which is issue 13's DI budget scene)
 #     --estimators LIST   comma-separated subset (default all): uniform, power, ris,
 #                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased},
 #                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse),
@@ -127,6 +128,7 @@ fi
 ALL_SCENES=(
   "ml10k|many-lights 10k|--scene builtin:many-lights --lights 10000"
   "ml1m|many-lights 1M|--scene builtin:many-lights --lights 1000000"
+  "ml3m|many-lights 3.4M|--scene builtin:many-lights --lights 3400000"
   "default|builtin:default|--scene builtin:default"
   "mlroom|ManyLightsRoom|--scene $SHARED/scenes/AnalyticLightTests/ManyLightsRoom/ManyLightsRoom.gltf"
   "small|small-lights|--scene builtin:small-lights"
@@ -162,7 +164,7 @@ for e in ${ESTIMATORS//,/ }; do
   printf '%s\n' "${ALL_ESTIMATORS[@]}" | grep -q "^$e|" || die "--estimators: unknown estimator $e"
 done
 for s in ${SCENES//,/ }; do
-  printf '%s\n' "${ALL_SCENES[@]}" | grep -q "^$s|" || die "--scenes: unknown scene $s (known: ml10k ml1m default mlroom small)"
+  printf '%s\n' "${ALL_SCENES[@]}" | grep -q "^$s|" || die "--scenes: unknown scene $s (known: ml10k ml1m ml3m default mlroom small)"
 done
 COMMON=(--width "$WIDTH" --height "$HEIGHT" --indirect off --quiet)
 
