@@ -24,6 +24,7 @@ DIRECT_PASSES = ["presample", "initial", "temporal", "spatial", "shade"]
 SCENE_NAMES = {
     "ml10k": "many-lights 10k",
     "ml1m": "many-lights 1M",
+    "ml3m": "many-lights 3.4M",
     "default": "builtin:default",
     "mlroom": "ManyLightsRoom",
     "small": "small-lights",
