@@ -16,7 +16,9 @@
 #                   all) and QUALITY_HEATMAPS (default the default estimator's alone: 1080p heat
 #                   maps of every estimator exceed the 16 MiB a returned file may have)
 #     gi[:BIAS]     bench/gi_quality.sh at 1920x1080 with .gpu/restir_gpu_tests, for --gi-bias
-#                   unbiased and biased (or the one named)
+#                   unbiased and biased (or the one named); env GI_ARGS: more gi_quality.sh
+#                   options (e.g. "--scenes cornell --gi-disocclusion-neighbors 10"), GI_TAG: a
+#                   suffix for its result folder
 #     fv            DI passes with --final-visibility-reuse off / on (many-lights 3.4M, 1M,
 #                   builtin:default, small-lights) and its error in the quality benchmark;
 #                   fv:bench: only the many-lights passes
@@ -117,11 +119,12 @@ for stage in "$@"; do
       # gi: both --gi-bias modes; gi:biased or gi:unbiased: one.
       biases=${stage#gi}; biases=${biases#:}; [ -n "$biases" ] || biases="unbiased biased"
       for b in $biases; do
+        d=gi_$b${GI_TAG:-}
         RESTIR_TEST_VALIDATION=0 timeout 280 bench/gi_quality.sh --bin "$BIN" --tests .gpu/restir_gpu_tests --size 1920x1080 \
-          --gi-bias "$b" --out "$OUT/gi_$b" > "$OUT/gi_$b.log" 2>&1
-        mv "$OUT/gi_$b.log" "$OUT/gi_$b/" 2>/dev/null
-        echo "gi-bias $b:" >> "$SUMMARY"
-        tail -n 20 "$OUT/gi_$b/gi_$b.log" >> "$SUMMARY"
+          --gi-bias "$b" ${GI_ARGS:-} --out "$OUT/$d" > "$OUT/$d.log" 2>&1
+        mv "$OUT/$d.log" "$OUT/$d/" 2>/dev/null
+        echo "gi-bias $b ${GI_ARGS:-}:" >> "$SUMMARY"
+        tail -n 20 "$OUT/$d/$d.log" >> "$SUMMARY"
       done ;;
     fv|fv:bench)
       # Final-visibility reuse (#13): the DI passes with it off and on, and (fv, not fv:bench) its

@@ -196,6 +196,42 @@ TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
   EXPECT_EQ(consistent, withSample);
 }
 
+// Spatial reuse takes --gi-disocclusion-neighbors neighbours where temporal reuse found no
+// history. On the first frame (no history anywhere) every canonical reservoir has M = 1 and so
+// has each neighbour, so the final M is 1 + the accepted neighbours: at most 6 with the 5
+// regular neighbours, at most 11 with 10 on disocclusion, and builtin:bleed's closed room
+// accepts most of them (a 3 px radius). On the second frame the history is there: back to 5.
+TEST_F(RestirGiReservoirs, DisocclusionTakesMoreSpatialNeighbours) {
+  const scene::Scene s = scene::loadScene("builtin:bleed");
+  render::RendererSettings rs;
+  rs.width = 32;
+  rs.height = 24;
+  rs.direct.mode = passes::DirectMode::Power;
+  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  rs.restirGi.spatialRadius = 3.0f;
+  auto maxM = [&](uint32_t disocclusion) {
+    rs.restirGi.disocclusionNeighbors = disocclusion;
+    render::Renderer r(gpuContext(), s, rs);
+    std::vector<float> out;
+    for (uint32_t f = 0; f < 2; ++f) {
+      render::FrameInput in;
+      in.camera = in.prevCamera = s.cameras.at(0);
+      in.frameIndex = f;
+      r.render(in);
+      const ImageF m = r.readback(Aov::GiReservoirM);
+      float mx = 0.0f;
+      for (size_t p = 0; p < size_t(m.width) * m.height; ++p) mx = std::max(mx, m.rgba[p * 4]);
+      out.push_back(mx);
+    }
+    return out;
+  };
+  const std::vector<float> regular = maxM(0), more = maxM(10);
+  EXPECT_EQ(regular[0], 6.0f) << "1 + 5 neighbours of M 1";
+  EXPECT_EQ(more[0], 11.0f) << "1 + 10 neighbours of M 1";
+  EXPECT_EQ(more[1], regular[1]) << "with history, the regular 5 neighbours";
+  EXPECT_EQ(regular[1], 12.0f) << "2 + 5 neighbours of M 2";
+}
+
 // The same on a floor that approaches the camera (ApproachingFloorScene, 12.5-20 % of its
 // depth a frame): the depth test undoes the instance's motion, so M counts the frames.
 TEST_F(RestirGiReservoirs, TemporalReuseFollowsAnInstanceMovingAlongTheView) {
@@ -312,7 +348,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // half (relMSE(half, full) = its error). Environment: RESTIR_GI_QUALITY_SIZE (WxH, default
 // 256x144), RESTIR_GI_QUALITY_REF (frames, default 128), RESTIR_GI_QUALITY_WARMUP (default 32),
 // RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default), RESTIR_GI_QUALITY_BIAS
-// (biased or unbiased, default the renderer's).
+// (biased or unbiased, default the renderer's), RESTIR_GI_QUALITY_DISOCCLUSION (--gi-disocclusion-neighbors,
+// default the renderer's).
 
 uint32_t envUint(const char* name, uint32_t fallback) {
   const char* v = std::getenv(name);
@@ -337,6 +374,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
         << "RESTIR_GI_QUALITY_BIAS=" << bias << ": expected biased or unbiased";
     giBias = std::string(bias) == "biased" ? passes::BiasMode::Biased : passes::BiasMode::Unbiased;
   }
+  const uint32_t disocclusion = envUint("RESTIR_GI_QUALITY_DISOCCLUSION", render::RendererSettings{}.restirGi.disocclusionNeighbors);
   for (const std::string name : {"cornell", "default"}) {
     if (scenes.find(name) == std::string::npos) continue;
     scene::Scene s;
@@ -385,6 +423,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       rs.direct.mode = passes::DirectMode::Restir;
       rs.denoise.mode = passes::DenoiseMode::Svgf;
       rs.restirGi.bias = giBias;
+      rs.restirGi.disocclusionNeighbors = disocclusion;
       QualityFrame q[2];
       // Frames 0..last of one indirect mode; the renderer is left at the last one.
       const auto renderFrames = [&](render::Renderer& r) {

@@ -55,6 +55,7 @@ struct RestirGiConstants {
   float maxJacobian;         // shifts with |J| outside [1 / this, this] are rejected
   float minReuseRoughness;   // receivers smoother than this (perceptual roughness, with the specular lobe on) keep
                              // their own sample: the path tracer's estimate
+  uint disocclusionNeighbors;  // spatial: k where temporal reuse found no history (M <= 1); 0: spatialNeighbors
 };
 
 RT_END_NAMESPACE

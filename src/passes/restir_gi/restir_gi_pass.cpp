@@ -119,6 +119,7 @@ shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings
   c.minCosine = std::cos(glm::radians(s.grazingDegrees));
   c.maxJacobian = s.maxJacobian;
   c.minReuseRoughness = s.minReuseRoughness;
+  c.disocclusionNeighbors = s.temporal() ? std::min(s.disocclusionNeighbors, shared::kGiMaxSpatialNeighbors) : 0u;
   return c;
 }
 

@@ -18,6 +18,7 @@ struct RestirGiSettings {
   float depthThreshold = 0.1f;           // relative depth difference for reuse (0.1 = 10 %)
   float normalThresholdDegrees = 25.0f;  // normal difference for reuse
   uint32_t spatialNeighbors = 5;         // k, at most kGiMaxSpatialNeighbors
+  uint32_t disocclusionNeighbors = 0;    // k where temporal reuse found no history (0: spatialNeighbors)
   float spatialRadius = 30.0f;           // pixels (Ouyang 2021 used 30 at 1080p)
   float minDistance = 0.005f;            // shortest reconnection, as a fraction of the scene's bounding-box diagonal
   float grazingDegrees = 85.0f;          // reconnections whose angle to n_s exceeds this are rejected
@@ -43,6 +44,9 @@ struct RestirGiSettings {
     v(normalThresholdDegrees, {"gi-normal-threshold", "ReSTIR GI reuse: maximum normal difference", "degrees"},
       Range<float>{0.0f, 180.0f});
     v(spatialNeighbors, {"gi-spatial-neighbors", "ReSTIR GI spatial reuse: neighbours (k)"},
+      Range<uint32_t>{0, shared::kGiMaxSpatialNeighbors});
+    v(disocclusionNeighbors, {"gi-disocclusion-neighbors", "ReSTIR GI spatial reuse: neighbours where temporal "
+                                                           "reuse found no history (0 = --gi-spatial-neighbors)"},
       Range<uint32_t>{0, shared::kGiMaxSpatialNeighbors});
     v(spatialRadius, {"gi-spatial-radius", "ReSTIR GI spatial reuse: radius of the neighbour disk", "px"},
       Range<float>{0.0f, 4096.0f});
