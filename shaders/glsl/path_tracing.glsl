@@ -52,6 +52,20 @@ struct PathVertex {
   ShadingSurface shading;
 };
 
+// A pixel's primary surface as the first vertex of its path (the view direction as the
+// direct-lighting pass's GSurface has it).
+PathVertex vertexFromGBuffer(GBufferSurface g) {
+  PathVertex v;
+  v.position = g.position;
+  v.geoNormal = g.geoNormal;
+  v.viewDir = normalize(uFrame.camera.position - g.position);
+  v.shading.normal = g.normal;
+  v.shading.roughness = g.roughness;
+  v.shading.metalness = g.metalness;
+  v.shading.baseColor = g.baseColor;
+  return v;
+}
+
 PathVertex vertexFromHit(SurfaceHit h, vec3 rayDirection) {
   PathVertex v;
   v.position = h.position;

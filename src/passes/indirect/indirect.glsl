@@ -44,14 +44,7 @@ void main() {
 #endif
     return;
   }
-  PathVertex v;
-  v.position = g.position;
-  v.geoNormal = g.geoNormal;
-  v.viewDir = normalize(uFrame.camera.position - g.position);  // as the direct-lighting pass's GSurface
-  v.shading.normal = g.normal;
-  v.shading.roughness = g.roughness;
-  v.shading.metalness = g.metalness;
-  v.shading.baseColor = g.baseColor;
+  PathVertex v = vertexFromGBuffer(g);
 
   Rng rng = rngInit(uvec2(pixel), pc.frameIndex, pcgHash(pc.seed + kSeedIndirect));
   vec3 indirect = pathRadiance(v, 2u, rng);

@@ -37,14 +37,7 @@ void main() {
     storeGiReservoir(pc.giOutputSlice, pixel, giReservoirEmpty());
     return;
   }
-  PathVertex v;
-  v.position = g.position;
-  v.geoNormal = g.geoNormal;
-  v.viewDir = normalize(uFrame.camera.position - g.position);  // as the direct-lighting pass's GSurface
-  v.shading.normal = g.normal;
-  v.shading.roughness = g.roughness;
-  v.shading.metalness = g.metalness;
-  v.shading.baseColor = g.baseColor;
+  PathVertex v = vertexFromGBuffer(g);
 
   // The indirect pass's path, same numbers in the same order (pathRadianceFromSecondVertex): the
   // first bounce, the next-event estimates and the Russian roulette (on the throughput from x_v)
