@@ -8,7 +8,8 @@
 # tracing's relMSE falls as 1 / time). docs/quality.md has the lavapipe numbers.
 #
 #   usage: bench/gi_quality.sh [--size WxH] [--ref-frames R] [--warmup W] [--scenes cornell,default]
-#                              [--gi-bias biased|unbiased] [--gi-disocclusion-neighbors K] [--bin build/restir]
+#                              [--gi-bias biased|unbiased] [--gi-disocclusion-neighbors K]
+#                              [--gi-spatial-radius PX] [--bin build/restir]
 #                              [--tests build/tests/restir_gpu_tests] [--out DIR]
 #   defaults: 1920x1080, 128 reference frames, frame 31 measured (32 frames of history), both scenes.
 #   On lavapipe: --size 256x144 (a few minutes a scene). env SHARED: the folder holding scenes/.
@@ -19,6 +20,7 @@ WARMUP=32
 SCENES=cornell,default
 GI_BIAS=  # empty: the renderer's default
 GI_DISOCCLUSION=  # empty: the renderer's default
+GI_RADIUS=  # empty: the renderer's default
 BIN=build/restir
 TESTS=build/tests/restir_gpu_tests
 OUT=out/gi_quality
@@ -32,6 +34,7 @@ while [ $# -gt 0 ]; do
     --scenes) SCENES=$2; shift 2 ;;
     --gi-bias) GI_BIAS=$2; shift 2 ;;
     --gi-disocclusion-neighbors) GI_DISOCCLUSION=$2; shift 2 ;;
+    --gi-spatial-radius) GI_RADIUS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --tests) TESTS=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
@@ -60,6 +63,7 @@ for s in "${LIST[@]}"; do
     bias=()
     [ "$mode" = restir-gi ] && [ -n "$GI_BIAS" ] && bias=(--gi-bias "$GI_BIAS")
     [ "$mode" = restir-gi ] && [ -n "$GI_DISOCCLUSION" ] && bias+=(--gi-disocclusion-neighbors "$GI_DISOCCLUSION")
+    [ "$mode" = restir-gi ] && [ -n "$GI_RADIUS" ] && bias+=(--gi-spatial-radius "$GI_RADIUS")
     "$BIN" bench --scene "$(scene_arg "$s")" --width "$W" --height "$H" --indirect "$mode" "${bias[@]}" --frames 100 --warmup 20 \
       --json "$OUT/bench_${s}_${mode}.json" > "$OUT/bench_${s}_${mode}.log" 2>&1 || die "bench $s $mode failed (see $OUT)"
   done
@@ -68,6 +72,7 @@ done
 # Quality: the GPU test prints one "gi-quality" line per scene and camera.
 [ -n "$GI_BIAS" ] && export RESTIR_GI_QUALITY_BIAS="$GI_BIAS"
 [ -n "$GI_DISOCCLUSION" ] && export RESTIR_GI_QUALITY_DISOCCLUSION="$GI_DISOCCLUSION"
+[ -n "$GI_RADIUS" ] && export RESTIR_GI_QUALITY_RADIUS="$GI_RADIUS"
 RESTIR_SHARED_DIR="$SHARED" RESTIR_GI_QUALITY_SIZE="$SIZE" RESTIR_GI_QUALITY_REF="$REF" RESTIR_GI_QUALITY_WARMUP="$WARMUP" \
   RESTIR_GI_QUALITY_SCENES="$SCENES" "$TESTS" --gtest_also_run_disabled_tests \
   --gtest_filter='RestirGiQuality.DISABLED_IndirectRelMseAgainstPathTracer' > "$OUT/quality.log" 2>&1 ||

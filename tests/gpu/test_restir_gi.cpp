@@ -257,6 +257,19 @@ TEST_F(RestirGiReservoirs, TemporalReuseFollowsAnInstanceMovingAlongTheView) {
   }
 }
 
+// The default spatial radius is the same part of the image at every width: 30 px at 1920,
+// 4 px at 256, never below 2 px; a radius given in pixels is kept.
+TEST(RestirGiSettingsRadius, DefaultScalesWithTheImageWidth) {
+  passes::RestirGiSettings s;
+  EXPECT_FLOAT_EQ(s.spatialRadiusPixels(1920), 30.0f);
+  EXPECT_FLOAT_EQ(s.spatialRadiusPixels(3840), 60.0f);
+  EXPECT_FLOAT_EQ(s.spatialRadiusPixels(256), 4.0f);
+  EXPECT_FLOAT_EQ(s.spatialRadiusPixels(64), 2.0f);
+  s.spatialRadius = 7.0f;
+  EXPECT_FLOAT_EQ(s.spatialRadiusPixels(256), 7.0f);
+  EXPECT_FLOAT_EQ(s.spatialRadiusPixels(1920), 7.0f);
+}
+
 class RestirGiMotion : public GpuTest, public ::testing::WithParamInterface<passes::BiasMode> {};
 
 // An orbiting camera (the --camera-path orbit of the front ends, one turn in 60 frames) over
@@ -349,7 +362,7 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // 256x144), RESTIR_GI_QUALITY_REF (frames, default 128), RESTIR_GI_QUALITY_WARMUP (default 32),
 // RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default), RESTIR_GI_QUALITY_BIAS
 // (biased or unbiased, default the renderer's), RESTIR_GI_QUALITY_DISOCCLUSION (--gi-disocclusion-neighbors,
-// default the renderer's).
+// default the renderer's), RESTIR_GI_QUALITY_RADIUS (--gi-spatial-radius, default the renderer's).
 
 uint32_t envUint(const char* name, uint32_t fallback) {
   const char* v = std::getenv(name);
@@ -375,6 +388,8 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
     giBias = std::string(bias) == "biased" ? passes::BiasMode::Biased : passes::BiasMode::Unbiased;
   }
   const uint32_t disocclusion = envUint("RESTIR_GI_QUALITY_DISOCCLUSION", render::RendererSettings{}.restirGi.disocclusionNeighbors);
+  const float radius = std::getenv("RESTIR_GI_QUALITY_RADIUS") ? std::stof(std::getenv("RESTIR_GI_QUALITY_RADIUS"))
+                                                               : render::RendererSettings{}.restirGi.spatialRadius;
   for (const std::string name : {"cornell", "default"}) {
     if (scenes.find(name) == std::string::npos) continue;
     scene::Scene s;
@@ -424,6 +439,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       rs.denoise.mode = passes::DenoiseMode::Svgf;
       rs.restirGi.bias = giBias;
       rs.restirGi.disocclusionNeighbors = disocclusion;
+      rs.restirGi.spatialRadius = radius;
       QualityFrame q[2];
       // Frames 0..last of one indirect mode; the renderer is left at the last one.
       const auto renderFrames = [&](render::Renderer& r) {

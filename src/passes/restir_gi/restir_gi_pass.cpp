@@ -114,7 +114,7 @@ shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings
   c.depthThreshold = s.depthThreshold;
   c.normalThresholdCos = std::cos(glm::radians(s.normalThresholdDegrees));
   c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kGiMaxSpatialNeighbors);
-  c.spatialRadius = s.spatialRadius;
+  c.spatialRadius = s.spatialRadiusPixels(m_resources.width());
   c.minDistance = s.minDistance * m_sceneDiagonal;
   c.minCosine = std::cos(glm::radians(s.grazingDegrees));
   c.maxJacobian = s.maxJacobian;

@@ -3,6 +3,7 @@
 // group's (IndirectSettings), shared with the path tracer.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "core/settings.h"
@@ -19,13 +20,23 @@ struct RestirGiSettings {
   float normalThresholdDegrees = 25.0f;  // normal difference for reuse
   uint32_t spatialNeighbors = 5;         // k, at most kGiMaxSpatialNeighbors
   uint32_t disocclusionNeighbors = 0;    // k where temporal reuse found no history (0: spatialNeighbors)
-  float spatialRadius = 30.0f;           // pixels (Ouyang 2021 used 30 at 1080p)
+  float spatialRadius = 0.0f;            // pixels; 0 = scaled with the image (spatialRadiusPixels)
   float minDistance = 0.005f;            // shortest reconnection, as a fraction of the scene's bounding-box diagonal
   float grazingDegrees = 85.0f;          // reconnections whose angle to n_s exceeds this are rejected
   float maxJacobian = 10.0f;             // shifts with |J| outside [1 / this, this] are rejected
   float minReuseRoughness = 0.25f;       // smoother receivers (specular lobe on) keep their own path sample
 
   bool operator==(const RestirGiSettings&) const = default;
+
+  // The disk the neighbours come from, in pixels of a `width`-wide image: by default the same
+  // part of the image at every resolution, 30 px at 1920 (Ouyang 2021's value at 1080p), as
+  // direct lighting's radius scales (DirectLightingSettings::spatialRadiusPixels). A fixed 30 px
+  // is 12 % of a 256 px image (docs/restir.md, "Spatial reuse", measures both at 256 x 144).
+  static constexpr float kReferenceRadius = 30.0f, kReferenceWidth = 1920.0f, kMinAutoRadius = 2.0f;
+  float spatialRadiusPixels(uint32_t width) const {
+    if (spatialRadius > 0.0f) return spatialRadius;
+    return std::max(kMinAutoRadius, kReferenceRadius * float(width) / kReferenceWidth);
+  }
 
   bool temporal() const { return reuse == ReuseMode::Temporal || reuse == ReuseMode::Spatiotemporal; }
   bool spatial() const { return reuse == ReuseMode::Spatial || reuse == ReuseMode::Spatiotemporal; }
@@ -48,7 +59,8 @@ struct RestirGiSettings {
     v(disocclusionNeighbors, {"gi-disocclusion-neighbors", "ReSTIR GI spatial reuse: neighbours where temporal "
                                                            "reuse found no history (0 = --gi-spatial-neighbors)"},
       Range<uint32_t>{0, shared::kGiMaxSpatialNeighbors});
-    v(spatialRadius, {"gi-spatial-radius", "ReSTIR GI spatial reuse: radius of the neighbour disk", "px"},
+    v(spatialRadius, {"gi-spatial-radius", "ReSTIR GI spatial reuse: radius of the neighbour disk; 0 = 30 px at 1920 "
+                                           "px wide, scaled with the width (at least 2 px)", "px"},
       Range<float>{0.0f, 4096.0f});
     v(minDistance, {"gi-min-distance", "ReSTIR GI: reject reconnections shorter than this fraction of the scene's "
                                        "bounding-box diagonal"},
