@@ -4,10 +4,11 @@
 # and the image means of restir-gi (biased, unbiased) and of direct lighting alone against the
 # path tracer's, from `restir compare`. The indirect share of the error follows:
 # (mean_gi - mean_path) / (mean_path - mean_direct).
-#   usage: bench/gi_energy.sh [--frames R] [--size WxH] [--bin .gpu/restir-headless] [--out DIR]
+#   usage: bench/gi_energy.sh [--frames R] [--size WxH] [--seed S] [--bin .gpu/restir-headless] [--out DIR]
 #   env SHARED: the folder holding scenes/ (default .gpu/shared).
 set -euo pipefail
 FRAMES=512
+SEED=0
 SIZE=1920x1080
 BIN=.gpu/restir-headless
 OUT=${OUT:-out/gi_energy}
@@ -16,6 +17,7 @@ while [ $# -gt 0 ]; do
   case $1 in
     --frames) FRAMES=$2; shift 2 ;;
     --size) SIZE=$2; shift 2 ;;
+    --seed) SEED=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
     -h|--help) sed -n 2,8p "$0"; exit 0 ;;
@@ -28,7 +30,7 @@ S=$SHARED/scenes/CornellBox/glTF/cornellBox.gltf
 [ -f "$S" ] || { echo "gi_energy: no CornellBox under $SHARED/scenes" >&2; exit 2; }
 mkdir -p "$OUT"
 run() {  # name, restir render arguments
-  "$BIN" render --scene "$S" --width "$W" --height "$H" --lambert --jitter --accumulate --frames "$FRAMES" --quiet \
+  "$BIN" render --scene "$S" --width "$W" --height "$H" --lambert --jitter --accumulate --frames "$FRAMES" --seed "$SEED" --quiet \
     --out "$OUT/$1.exr" "${@:2}" > "$OUT/$1.log" 2>&1 || { echo "gi_energy: $1 failed (see $OUT/$1.log)" >&2; exit 1; }
 }
 run path --indirect path
