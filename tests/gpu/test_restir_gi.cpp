@@ -362,7 +362,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // 256x144), RESTIR_GI_QUALITY_REF (frames, default 128), RESTIR_GI_QUALITY_WARMUP (default 32),
 // RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default), RESTIR_GI_QUALITY_BIAS
 // (biased or unbiased, default the renderer's), RESTIR_GI_QUALITY_DISOCCLUSION (--gi-disocclusion-neighbors,
-// default the renderer's), RESTIR_GI_QUALITY_RADIUS (--gi-spatial-radius, default the renderer's).
+// default the renderer's), RESTIR_GI_QUALITY_RADIUS (--gi-spatial-radius, default the renderer's),
+// RESTIR_GI_QUALITY_REUSE (--gi-reuse) and RESTIR_GI_QUALITY_CAP (--gi-temporal-cap).
 
 uint32_t envUint(const char* name, uint32_t fallback) {
   const char* v = std::getenv(name);
@@ -440,6 +441,11 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       rs.restirGi.bias = giBias;
       rs.restirGi.disocclusionNeighbors = disocclusion;
       rs.restirGi.spatialRadius = radius;
+      if (const char* reuse = std::getenv("RESTIR_GI_QUALITY_REUSE")) {
+        ASSERT_TRUE(settings::parseChoice(reuse, rs.restirGi.reuse, settings::Choices<passes::ReuseMode>(passes::kReuseModeChoices)).empty())
+            << "RESTIR_GI_QUALITY_REUSE=" << reuse;
+      }
+      if (const char* cap = std::getenv("RESTIR_GI_QUALITY_CAP")) rs.restirGi.temporalCap = std::stof(cap);
       QualityFrame q[2];
       // Frames 0..last of one indirect mode; the renderer is left at the last one.
       const auto renderFrames = [&](render::Renderer& r) {
