@@ -86,21 +86,21 @@ vec3 gbufferPosition(ivec2 p) {
 // hit instance's transforms and last frame's camera (shared/gbuffer_pack.h gbufferMotionVector).
 // gbufferMotionOf takes the depth and instance of a GBufferSurface the caller already loaded;
 // gbufferMotion loads them.
-// The hit instance's map from this frame's world to last frame's (the identity where no
-// surface was hit or the instance is static).
-mat4 gbufferPrevWorldFromWorld(float depth, uint instance) {
-  return depth > 0.0 && instance != kGBufferNoInstance ? uGInstances.records[instance].prevWorldFromWorld : mat4(1.0);
+// The instance's map from this frame's world to last frame's (the identity for a static
+// instance or kGBufferNoInstance).
+mat4 gbufferPrevWorldFromWorld(uint instance) {
+  return instance != kGBufferNoInstance ? uGInstances.records[instance].prevWorldFromWorld : mat4(1.0);
 }
 vec2 gbufferMotionOf(ivec2 p, float depth, uint instance) {
   return gbufferMotionVector(uFrame.camera, uFrame.prevCamera, gbufferSamplePos(p), uFrame.resolution, depth,
-                             gbufferPrevWorldFromWorld(depth, instance));
+                             depth > 0.0 ? gbufferPrevWorldFromWorld(instance) : mat4(1.0));
 }
 vec2 gbufferMotion(ivec2 p) { return gbufferMotionOf(p, gbufferDepth(p), gbufferInstance(p)); }
 // The linear depth at which last frame's camera saw the surface point at world `position` on
 // `instance` (its instance's motion undone): what a temporal pass compares last frame's depth
 // with. For a point of a surface (depth > 0).
 float gbufferExpectedPrevDepth(vec3 position, uint instance) {
-  vec3 prevWorld = vec3(gbufferPrevWorldFromWorld(1.0, instance) * vec4(position, 1.0));
+  vec3 prevWorld = vec3(gbufferPrevWorldFromWorld(instance) * vec4(position, 1.0));
   return cameraLinearDepth(uFrame.prevCamera, prevWorld);
 }
 float gbufferExpectedPrevDepth(GBufferSurface s) { return gbufferExpectedPrevDepth(s.position, s.instance); }

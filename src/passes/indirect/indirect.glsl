@@ -18,21 +18,9 @@ layout(set = kSetPass, binding = kIndirectBindingIndirect, rgba16f) uniform writ
 layout(set = kSetPass, binding = kIndirectBindingDirect, rgba16f) uniform image2D uDirect;
 #endif
 
-// lighting (and the direct AOV) += `c`, the MIS-weighted emission the first BRDF ray found.
-void addOneReflection(vec3 c) {
-  if (!(isFiniteFloat(c.x) && isFiniteFloat(c.y) && isFiniteFloat(c.z))) return;
-  ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
-  vec4 lighting = imageLoad(uLighting, pixel);
-  imageStore(uLighting, pixel, toHalfRange(vec4(lighting.xyz + c, lighting.w)));
-#ifdef PASS_WRITES_AOVS
-  // The direct AOV keeps meaning "paths of 1 reflection".
-  if (inImage(pixel, imageSize(uDirect))) {
-    vec4 direct = imageLoad(uDirect, pixel);
-    imageStore(uDirect, pixel, toHalfRange(vec4(direct.xyz + c, direct.w)));
-  }
-#endif
-}
-#define PATH_ONE_REFLECTION(rgb) addOneReflection(rgb)
+#define ONE_REFLECTION_LIGHTING uLighting
+#define ONE_REFLECTION_DIRECT uDirect
+#include "glsl/one_reflection.glsl"
 #include "glsl/path_tracing.glsl"
 
 void main() {

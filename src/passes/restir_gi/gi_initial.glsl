@@ -11,20 +11,9 @@
 #extension GL_EXT_ray_tracing : require
 #include "passes/restir_gi/gi_bindings.glsl"
 
-// lighting (and the direct AOV) += `c`, the MIS-weighted emission the first BRDF ray found.
-void addOneReflection(vec3 c) {
-  if (!giFinite3(c)) return;
-  ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
-  vec4 lighting = imageLoad(uGiLighting, pixel);
-  imageStore(uGiLighting, pixel, toHalfRange(vec4(lighting.xyz + c, lighting.w)));
-#ifdef PASS_WRITES_AOVS
-  if (inImage(pixel, imageSize(uGiDirect))) {
-    vec4 direct = imageLoad(uGiDirect, pixel);
-    imageStore(uGiDirect, pixel, toHalfRange(vec4(direct.xyz + c, direct.w)));
-  }
-#endif
-}
-#define PATH_ONE_REFLECTION(rgb) addOneReflection(rgb)
+#define ONE_REFLECTION_LIGHTING uGiLighting
+#define ONE_REFLECTION_DIRECT uGiDirect
+#include "glsl/one_reflection.glsl"
 // x_s as soon as the first ray finds it; must precede path_tracing.glsl, whose push block gives `pc`.
 #define PATH_FIRST_BOUNCE(position, geoNormal, pdf) \
   storeGiRawHit(pc.giOutputSlice, ivec2(gl_LaunchIDEXT.xy), position, geoNormal, pdf)
