@@ -374,6 +374,35 @@ struct QualityFrame {
   double indirectRelMse = 0.0, rawRelMse = 0.0, svgfRelMse = 0.0;
 };
 
+// The quality test's RESTIR_GI_QUALITY_DUMP: the frame's GI AOVs and the reference as EXR under
+// `prefix`, and one line with the share of pixels per confidence band of the final reservoir
+// (how much history and reuse each pixel got) and its mean M and W.
+void dumpGiFrame(render::Renderer& r, const ImageF& reference, const std::string& prefix) {
+  std::filesystem::create_directories(std::filesystem::path(prefix).parent_path());
+  const ImageF m = r.readback(Aov::GiReservoirM), w = r.readback(Aov::GiReservoirW);
+  writeExr(prefix + "_indirect.exr", r.readback(Aov::Indirect));
+  writeExr(prefix + "_gi_m.exr", m);
+  writeExr(prefix + "_gi_w.exr", w);
+  writeExr(prefix + "_reference.exr", reference);
+  ImageF mView = m;  // M / 40 as grey (M 40 white, the cap 20 x 2 after spatial reuse)
+  for (size_t i = 0; i < mView.rgba.size(); ++i) mView.rgba[i] = i % 4 == 3 ? 1.0f : m.rgba[i - i % 4] / 40.0f;
+  writePng(prefix + "_gi_m.png", mView, PngOptions{0.0f, ToneMap::None, false});
+  const float bands[] = {0.5f, 1.5f, 2.5f, 5.5f, 20.5f, 60.5f, 1e30f};
+  std::vector<double> share(std::size(bands), 0.0);
+  double sumM = 0.0, sumW = 0.0;
+  const size_t pixels = size_t(m.width) * m.height;
+  for (size_t i = 0; i < pixels; ++i) {
+    const float mi = m.rgba[4 * i];
+    sumM += mi;
+    sumW += w.rgba[4 * i];
+    share[size_t(std::lower_bound(std::begin(bands), std::end(bands), mi) - std::begin(bands))] += 1.0 / double(pixels);
+  }
+  std::cout << fmt::format("gi-dump {}: mean M {:.4f}, mean W {:.5g}; share M<=0.5 {:.4f}, <=1.5 {:.4f}, <=2.5 {:.4f}, "
+                           "<=5.5 {:.4f}, <=20.5 {:.4f}, <=60.5 {:.4f}, more {:.4f}\n",
+                           prefix, sumM / double(pixels), sumW / double(pixels), share[0], share[1], share[2], share[3],
+                           share[4], share[5], share[6]);
+}
+
 TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
   uint32_t W = 256, H = 144;
   if (const char* size = std::getenv("RESTIR_GI_QUALITY_SIZE")) {
@@ -391,6 +420,13 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
   const uint32_t disocclusion = envUint("RESTIR_GI_QUALITY_DISOCCLUSION", render::RendererSettings{}.restirGi.disocclusionNeighbors);
   const float radius = std::getenv("RESTIR_GI_QUALITY_RADIUS") ? std::stof(std::getenv("RESTIR_GI_QUALITY_RADIUS"))
                                                                : render::RendererSettings{}.restirGi.spatialRadius;
+  // RESTIR_GI_QUALITY_CAMERA: still, moving or both (default). RESTIR_GI_QUALITY_DUMP: a folder
+  // to write the measured ReSTIR GI frame's indirect, gi-reservoir-m and gi-reservoir-w AOVs and
+  // the reference to (EXR), for comparing one frame across devices; each dump also prints the
+  // confidence's histogram ("gi-dump" line), which does not depend on the random streams.
+  const std::string camera = std::getenv("RESTIR_GI_QUALITY_CAMERA") ? std::getenv("RESTIR_GI_QUALITY_CAMERA") : "both";
+  ASSERT_TRUE(camera == "both" || camera == "still" || camera == "moving") << "RESTIR_GI_QUALITY_CAMERA=" << camera;
+  const char* dump = std::getenv("RESTIR_GI_QUALITY_DUMP");
   for (const std::string name : {"cornell", "default"}) {
     if (scenes.find(name) == std::string::npos) continue;
     scene::Scene s;
@@ -409,6 +445,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
     // the box's open side at --camera-path orbit's default speed (3 degrees a frame).
     const scene::CameraPath orbit = scene::CameraPath::orbit(base, s.bounds(), 720.0f);
     for (const bool moving : {false, true}) {
+      if (camera != "both" && camera != (moving ? "moving" : "still")) continue;
       const uint32_t last = warmup - 1;
       auto cameraAt = [&](uint32_t f) { return moving ? orbit.at(base, float(f)) : base; };
       render::RendererSettings rs;
@@ -466,6 +503,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
         EXPECT_TRUE(allFinite(ind));
         q[m].indirectRelMse = compareImages(ind, refIndirect).relMse;
         q[m].svgfRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
+        if (dump && m == 1) dumpGiFrame(r, refIndirect, fmt::format("{}/{}_{}", dump, name, moving ? "moving" : "still"));
       }
       // The raw lighting (no denoiser) of the same frames.
       rs.denoise.mode = passes::DenoiseMode::None;
