@@ -18,6 +18,7 @@ enum class Aov {
   GiReservoirM,       // ReSTIR GI: the final GI reservoir's confidence M (black unless --indirect restir-gi ran)
   GiReservoirW,       // ReSTIR GI: the final GI reservoir's contribution weight W (solid angle)
   GiSampleDistance,   // ReSTIR GI: reconnection length |x_s - x_v| of the final sample (world units; 0 = none)
+  GiSampleRadiance,   // ReSTIR GI: Rec. 709 luminance of the final sample's cached L_o(x_s) (0 = none)
 };
 
 inline constexpr settings::Choice<Aov> kAovChoices[] = {
@@ -28,7 +29,7 @@ inline constexpr settings::Choice<Aov> kAovChoices[] = {
     {"reservoir-m", Aov::ReservoirM}, {"reservoir-w", Aov::ReservoirW}, {"indirect", Aov::Indirect},
     {"variance", Aov::Variance},   {"denoised", Aov::Denoised},
     {"gi-reservoir-m", Aov::GiReservoirM}, {"gi-reservoir-w", Aov::GiReservoirW},
-    {"gi-sample-distance", Aov::GiSampleDistance},
+    {"gi-sample-distance", Aov::GiSampleDistance}, {"gi-sample-radiance", Aov::GiSampleRadiance},
 };
 
 // AOVs that hold radiance (colour, emission, direct, indirect, denoised): PNGs and the viewer
@@ -45,7 +46,8 @@ inline AovImages aovImagesFor(Aov aov) {
   a.direct = aov == Aov::Direct;
   a.indirect = aov == Aov::Indirect;
   a.directDebug = aov == Aov::Shadowed || aov == Aov::ReservoirM || aov == Aov::ReservoirW;
-  a.giDebug = aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance;
+  a.giDebug = aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance ||
+               aov == Aov::GiSampleRadiance;
   a.variance = aov == Aov::Variance;
   return a;
 }

@@ -446,10 +446,11 @@ ImageF Renderer::readback(Aov aov) const {
     }
     return raw;
   }
-  if (aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance) {
-    // The GI pass's debug image (x M, y W, z distance), black until the pass first ran.
+  if (aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance ||
+      aov == Aov::GiSampleRadiance) {
+    // The GI pass's debug image (x M, y W, z distance, w L_o luminance), black until the pass first ran.
     ImageF raw = m_restirGi.allocated() ? readbackImage(m_restirGi.debugImage()) : ImageF(m_settings.width, m_settings.height);
-    const size_t channel = aov == Aov::GiReservoirM ? 0 : aov == Aov::GiReservoirW ? 1 : 2;
+    const size_t channel = aov == Aov::GiReservoirM ? 0 : aov == Aov::GiReservoirW ? 1 : aov == Aov::GiSampleDistance ? 2 : 3;
     for (size_t p = 0; p < size_t(raw.width) * raw.height; ++p) {
       const float v = raw.rgba[p * 4 + channel];
       raw.rgba[p * 4 + 0] = raw.rgba[p * 4 + 1] = raw.rgba[p * 4 + 2] = v;
@@ -525,6 +526,7 @@ ImageF displayAov(Aov aov, const ImageF& raw) {
     case Aov::GiReservoirM:
     case Aov::GiReservoirW:
     case Aov::GiSampleDistance:
+    case Aov::GiSampleRadiance:
     case Aov::Variance: {  // normalised by the image's maximum
       float maxDepth = 0.0f;
       for (size_t p = 0; p < n; ++p) maxDepth = std::max(maxDepth, raw.rgba[p * 4]);

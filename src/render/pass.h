@@ -43,7 +43,7 @@ struct AovImages {
   bool direct = true;       // FrameImages::direct: AOV "direct"
   bool indirect = true;     // FrameImages::indirect: AOV "indirect"
   bool directDebug = true;  // DirectLightingPass::debugImage: AOVs "shadowed", "reservoir-m", "reservoir-w"
-  bool giDebug = true;      // RestirGiPass::debugImage: AOVs "gi-reservoir-m", "gi-reservoir-w", "gi-sample-distance"
+  bool giDebug = true;      // RestirGiPass::debugImage: AOVs "gi-reservoir-m", "gi-reservoir-w", "gi-sample-distance", "gi-sample-radiance"
   bool variance = true;     // SvgfPass::varianceImage: AOV "variance"
   static AovImages none() { return {false, false, false, false, false}; }
 };

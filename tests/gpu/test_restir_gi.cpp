@@ -158,8 +158,8 @@ class RestirGiReservoirs : public GpuTest {};
 
 // Temporal reuse alone with a still camera: every frame streams this frame's one candidate and
 // the history, so after F frames the final M is F wherever the surface was seen (M cap 20 not
-// reached); W and the reconnection length are positive where a sample exists. The AOVs read
-// back what the pass wrote.
+// reached); W, the reconnection length and L_o's luminance are positive where a sample exists.
+// The AOVs read back what the pass wrote.
 TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
   const scene::Scene s = scene::loadScene("builtin:bleed");
   render::RendererSettings rs;
@@ -178,8 +178,9 @@ TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
     r.render(in);
   }
   const ImageF m = r.readback(Aov::GiReservoirM), w = r.readback(Aov::GiReservoirW),
-               d = r.readback(Aov::GiSampleDistance), depth = r.readback(Aov::Depth);
-  size_t surfaces = 0, exact = 0, withSample = 0, consistent = 0;
+               d = r.readback(Aov::GiSampleDistance), l = r.readback(Aov::GiSampleRadiance),
+               depth = r.readback(Aov::Depth);
+  size_t surfaces = 0, exact = 0, withSample = 0, consistent = 0, lit = 0, radianceWithoutSample = 0;
   for (uint32_t y = 0; y < m.height; ++y)
     for (uint32_t x = 0; x < m.width; ++x) {
       if (depth.at(x, y)[0] <= 0.0f) continue;
@@ -188,12 +189,19 @@ TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
       if (w.at(x, y)[0] > 0.0f) {
         ++withSample;
         consistent += d.at(x, y)[0] > 0.0f && d.at(x, y)[0] < 8.0f;  // inside the 4 x 3 x 4 m room
+        lit += std::isfinite(l.at(x, y)[0]) && l.at(x, y)[0] > 0.0f;
+      } else {
+        radianceWithoutSample += l.at(x, y)[0] != 0.0f;
       }
     }
   EXPECT_EQ(surfaces, size_t(m.width) * m.height) << "a closed room";
   EXPECT_GE(exact, surfaces * 95 / 100);
   EXPECT_GE(withSample, surfaces * 80 / 100);
   EXPECT_EQ(consistent, withSample);
+  // L_o(x_s) of a sample in the lit room: its luminance, positive for most samples (x_s sees the
+  // light directly or through a wall), none without a sample.
+  EXPECT_GE(lit, withSample * 90 / 100);
+  EXPECT_EQ(radianceWithoutSample, 0u);
 }
 
 // Spatial reuse takes --gi-disocclusion-neighbors neighbours where temporal reuse found no
@@ -397,6 +405,30 @@ void dumpGiFrame(render::Renderer& r, const ImageF& reference, const std::string
     sumW += w.rgba[4 * i];
     share[size_t(std::lower_bound(std::begin(bands), std::end(bands), mi) - std::begin(bands))] += 1.0 / double(pixels);
   }
+  // The five pixels of largest relative squared error (core/metrics.h e_i) and what their
+  // reservoirs hold: a firefly's M and W tell whether reuse spread it or one sample made it.
+  const ImageF ind = r.readback(Aov::Indirect), dist = r.readback(Aov::GiSampleDistance),
+               radiance = r.readback(Aov::GiSampleRadiance);
+  std::vector<std::pair<double, size_t>> e(pixels);
+  double sumE = 0.0;
+  for (size_t i = 0; i < pixels; ++i) {
+    double ei = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double d = double(ind.rgba[4 * i + c]) - reference.rgba[4 * i + c];
+      ei += d * d / (double(reference.rgba[4 * i + c]) * reference.rgba[4 * i + c] + kRelMseEpsilon) / 3.0;
+    }
+    e[i] = {ei, i};
+    sumE += ei;
+  }
+  std::partial_sort(e.begin(), e.begin() + 5, e.end(), std::greater<>());
+  for (int k = 0; k < 5; ++k) {
+    const size_t i = e[size_t(k)].second;
+    const auto mean3 = [&](const ImageF& im) { return (im.rgba[4 * i] + im.rgba[4 * i + 1] + im.rgba[4 * i + 2]) / 3.0; };
+    std::cout << fmt::format("gi-dump {} worst {}: ({}, {}) share {:.4f}, test {:.4g}, reference {:.4g}, M {:.2f}, W {:.4g}, "
+                             "sample distance {:.4g}, L_o luminance {:.4g}\n",
+                             prefix, k, i % m.width, i / m.width, e[size_t(k)].first / sumE, mean3(ind), mean3(reference),
+                             m.rgba[4 * i], w.rgba[4 * i], dist.rgba[4 * i], radiance.rgba[4 * i]);
+  }
   std::cout << fmt::format("gi-dump {}: mean M {:.4f}, mean W {:.5g}; share M<=0.5 {:.4f}, <=1.5 {:.4f}, <=2.5 {:.4f}, "
                            "<=5.5 {:.4f}, <=20.5 {:.4f}, <=60.5 {:.4f}, more {:.4f}\n",
                            prefix, sumM / double(pixels), sumW / double(pixels), share[0], share[1], share[2], share[3],
@@ -427,6 +459,8 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
   const std::string camera = std::getenv("RESTIR_GI_QUALITY_CAMERA") ? std::getenv("RESTIR_GI_QUALITY_CAMERA") : "both";
   ASSERT_TRUE(camera == "both" || camera == "still" || camera == "moving") << "RESTIR_GI_QUALITY_CAMERA=" << camera;
   const char* dump = std::getenv("RESTIR_GI_QUALITY_DUMP");
+  // RESTIR_GI_QUALITY_SEEDS: measured runs per camera (--seed 0 .. N-1), errors averaged.
+  const uint32_t seeds = std::max(1u, envUint("RESTIR_GI_QUALITY_SEEDS", 1));
   for (const std::string name : {"cornell", "default"}) {
     if (scenes.find(name) == std::string::npos) continue;
     scene::Scene s;
@@ -484,6 +518,8 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
       }
       if (const char* cap = std::getenv("RESTIR_GI_QUALITY_CAP")) rs.restirGi.temporalCap = std::stof(cap);
       QualityFrame q[2];
+      double worstShare[2] = {0.0, 0.0};
+      std::string perSeed[2];
       // Frames 0..last of one indirect mode; the renderer is left at the last one.
       const auto renderFrames = [&](render::Renderer& r) {
         for (uint32_t f = 0; f <= last; ++f) {
@@ -495,31 +531,45 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
           r.render(in);
         }
       };
-      for (int m = 0; m < 2; ++m) {
-        rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
-        render::Renderer r(gpuContext(), s, rs);
-        renderFrames(r);
-        const ImageF ind = r.readback(Aov::Indirect);
-        EXPECT_TRUE(allFinite(ind));
-        q[m].indirectRelMse = compareImages(ind, refIndirect).relMse;
-        q[m].svgfRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
-        if (dump && m == 1) dumpGiFrame(r, refIndirect, fmt::format("{}/{}_{}", dump, name, moving ? "moving" : "still"));
+      // The measured frame's errors, averaged over `seeds` independent runs (--seed 0, 1, ...):
+      // one 1080p frame's relMSE is often one firefly's (the worst pixel's share is printed).
+      for (uint32_t seed = 0; seed < seeds; ++seed) {
+        rs.seed = seed;
+        rs.denoise.mode = passes::DenoiseMode::Svgf;
+        for (int m = 0; m < 2; ++m) {
+          rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
+          render::Renderer r(gpuContext(), s, rs);
+          renderFrames(r);
+          const ImageF ind = r.readback(Aov::Indirect);
+          EXPECT_TRUE(allFinite(ind));
+          const ImageError e = compareImages(ind, refIndirect);
+          q[m].indirectRelMse += e.relMse / seeds;
+          worstShare[m] += e.pixelRelMseMax / (e.relMse * double(W) * H) / seeds;
+          perSeed[m] += fmt::format("{}{:.4g}", seed == 0 ? "" : " ", e.relMse);
+          q[m].svgfRelMse += compareImages(r.readback(Aov::Denoised), refLighting).relMse / seeds;
+          if (dump && m == 1) {
+            dumpGiFrame(r, refIndirect, fmt::format("{}/{}_{}{}", dump, name, moving ? "moving" : "still",
+                                                    seed == 0 ? "" : fmt::format("_seed{}", seed)));
+          }
+        }
+        // The raw lighting (no denoiser) of the same frames.
+        rs.denoise.mode = passes::DenoiseMode::None;
+        for (int m = 0; m < 2; ++m) {
+          rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
+          render::Renderer r(gpuContext(), s, rs);
+          renderFrames(r);
+          q[m].rawRelMse += compareImages(r.readback(Aov::Denoised), refLighting).relMse / seeds;
+        }
       }
-      // The raw lighting (no denoiser) of the same frames.
-      rs.denoise.mode = passes::DenoiseMode::None;
-      for (int m = 0; m < 2; ++m) {
-        rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
-        render::Renderer r(gpuContext(), s, rs);
-        renderFrames(r);
-        q[m].rawRelMse = compareImages(r.readback(Aov::Denoised), refLighting).relMse;
-      }
-      const std::string line = fmt::format(
+      std::string line = fmt::format(
           "gi-quality {} {} {}x{} frame {} gi-bias {}: indirect relMSE path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
           "lighting raw path {:.4g}, restir-gi {:.4g}; svgf path {:.4g}, restir-gi {:.4g} (ratio {:.2f}); "
           "reference error {:.3g} ({} frames)",
           name, moving ? "moving" : "still", W, H, last, giBias == passes::BiasMode::Biased ? "biased" : "unbiased", q[0].indirectRelMse, q[1].indirectRelMse,
           q[0].indirectRelMse / q[1].indirectRelMse, q[0].rawRelMse, q[1].rawRelMse, q[0].svgfRelMse,
           q[1].svgfRelMse, q[0].svgfRelMse / q[1].svgfRelMse, refError, refFrames);
+      line += fmt::format("; worst pixel's share path {:.3f}, restir-gi {:.3f}", worstShare[0], worstShare[1]);
+      if (seeds > 1) line += fmt::format("; {} seeds, indirect path {}, restir-gi {}", seeds, perSeed[0], perSeed[1]);
       std::cout << line << std::endl;
       RecordProperty(fmt::format("{}_{}", name, moving ? "moving" : "still"), line);
     }
