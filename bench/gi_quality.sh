@@ -5,14 +5,16 @@
 # and moving camera, against an accumulated path-tracer reference (the GPU test
 # RestirGiQuality.DISABLED_IndirectRelMseAgainstPathTracer, which also measures SVGF on each
 # input); then the relMSE ratio at equal time, relMSE_path x (t_path / t_gi) / relMSE_gi (path
-# tracing's relMSE falls as 1 / time). docs/quality.md has the lavapipe numbers.
+# tracing's relMSE falls as 1 / time). Each error is the mean over --seeds runs with different
+# random streams: one 1080p frame's relMSE is often one firefly's. docs/quality.md has the numbers.
 #
 #   usage: bench/gi_quality.sh [--size WxH] [--ref-frames R] [--warmup W] [--scenes cornell,default]
 #                              [--gi-bias biased|unbiased] [--gi-disocclusion-neighbors K]
-#                              [--gi-spatial-radius PX] [--bin build/restir]
+#                              [--gi-spatial-radius PX] [--seeds N] [--bin build/restir]
 #                              [--tests build/tests/restir_gpu_tests] [--out DIR]
-#   defaults: 1920x1080, 128 reference frames, frame 31 measured (32 frames of history), both scenes.
-#   On lavapipe: --size 256x144 (a few minutes a scene). env SHARED: the folder holding scenes/.
+#   defaults: 1920x1080, 128 reference frames, frame 31 measured (32 frames of history), 4 seeds,
+#   both scenes.
+#   On lavapipe: --size 256x144 and --seeds 1 (a few minutes a scene). env SHARED: the folder holding scenes/.
 set -euo pipefail
 SIZE=1920x1080
 REF=128
@@ -21,6 +23,7 @@ SCENES=cornell,default
 GI_BIAS=  # empty: the renderer's default
 GI_DISOCCLUSION=  # empty: the renderer's default
 GI_RADIUS=  # empty: the renderer's default
+SEEDS=4
 BIN=build/restir
 TESTS=build/tests/restir_gpu_tests
 OUT=out/gi_quality
@@ -35,10 +38,11 @@ while [ $# -gt 0 ]; do
     --gi-bias) GI_BIAS=$2; shift 2 ;;
     --gi-disocclusion-neighbors) GI_DISOCCLUSION=$2; shift 2 ;;
     --gi-spatial-radius) GI_RADIUS=$2; shift 2 ;;
+    --seeds) SEEDS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --tests) TESTS=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,17p "$0"; exit 0 ;;
     *) die "unknown option $1" ;;
   esac
 done
@@ -73,6 +77,7 @@ done
 [ -n "$GI_BIAS" ] && export RESTIR_GI_QUALITY_BIAS="$GI_BIAS"
 [ -n "$GI_DISOCCLUSION" ] && export RESTIR_GI_QUALITY_DISOCCLUSION="$GI_DISOCCLUSION"
 [ -n "$GI_RADIUS" ] && export RESTIR_GI_QUALITY_RADIUS="$GI_RADIUS"
+export RESTIR_GI_QUALITY_SEEDS="$SEEDS"
 RESTIR_SHARED_DIR="$SHARED" RESTIR_GI_QUALITY_SIZE="$SIZE" RESTIR_GI_QUALITY_REF="$REF" RESTIR_GI_QUALITY_WARMUP="$WARMUP" \
   RESTIR_GI_QUALITY_SCENES="$SCENES" "$TESTS" --gtest_also_run_disabled_tests \
   --gtest_filter='RestirGiQuality.DISABLED_IndirectRelMseAgainstPathTracer' > "$OUT/quality.log" 2>&1 ||

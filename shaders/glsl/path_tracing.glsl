@@ -181,9 +181,13 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
 // of 1 reflection; the reference passes 1). Vertex x_k contributes next-event estimation
 // (paths of k reflections) and the emission its BRDF ray hits (also k reflections, MIS'd), so
 // the last vertex x_N still traces its BRDF ray, for emission only.
-// Russian roulette before continuing from x_k, k >= pc.rrStart, on the full path throughput
-// from v. Any survival probability keeps the estimate unbiased; this one spends rays where they
-// carry to the pixel.
+// Russian roulette before continuing from x_k, k >= pc.rrStart, on the throughput the loop
+// returns radiance through: from v, or from x_2 when fromSecondVertex. Any survival probability
+// keeps the estimate unbiased; this one spends rays where they carry to what is returned. For
+// ReSTIR GI's L_o(x_2) the first bounce's weight is left out of it on purpose: that sample is
+// reused at other receivers, and a survival probability set by this receiver's first bounce
+// (0.05 behind a dark or grazing one) would leave it 1 / q = 20 x boosts that resampling, whose
+// target grows with L_o, then picks out and spreads (fireflies).
 // With pc.directMisSource set (the indirect pass, firstCounted = 2), the emission the first
 // BRDF ray finds (paths of 1 reflection), weighted by the power heuristic against the direct
 // pass's light sampling (shade.rgen applies the complement), goes to the includer's
@@ -192,20 +196,20 @@ float environmentWeightFor(uint source, float boost, float bsdfPdfValue, vec3 wi
 // fromSecondVertex (ReSTIR GI's initial sample, with firstCounted = 2): the radiance returned is
 // L_o(x_2) towards v, the throughput counted from x_2 on (the first bounce's weight is left
 // out); where the first BRDF ray lands, the includer's PATH_FIRST_BOUNCE(position, geoNormal,
-// pdf) is called and firstHit set. The rays, the roulette and the contribution clamp (which then
-// sees the throughput from x_2 on) are otherwise the indirect pass's, same numbers in the same
-// order. One loop for both, and the first bounce handed out as soon as it is known, so the
+// pdf) is called and firstHit set. The roulette and the contribution clamp then see the
+// throughput from x_2 on; the rays and the random numbers are otherwise the indirect pass's, in
+// the same order. One loop for both, and the first bounce handed out as soon as it is known, so the
 // raygen shader keeps no more than the loop's state live across its traces.
 vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, inout Rng rng, out bool firstHit) {
   vec3 radiance = vec3(0.0);
   firstHit = false;
   bool misDirect = firstCounted == 2u && pc.directMisSource != kInvalidLight;
   vec3 throughput = vec3(1.0);  // from x_2 on when fromSecondVertex, else from v
-  vec3 rrScale = vec3(1.0);     // the first bounce's weight when fromSecondVertex (throughput * rrScale: from v)
+  vec3 firstWeight = vec3(1.0); // the first bounce's weight when fromSecondVertex (throughput * firstWeight: from v)
   for (uint depth = 1u; depth <= pc.maxBounces; ++depth) {
     if (depth >= firstCounted) radiance += clampContribution(throughput * nextEventEstimate(v, rng));
     if (depth >= pc.rrStart) {
-      float q = russianRouletteSurvival(throughput * rrScale);
+      float q = russianRouletteSurvival(throughput);
       if (rngNext(rng) >= q) break;
       throughput /= q;
     }
@@ -216,7 +220,7 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
     if (!(bs.pdf > 0.0) || dot(v.geoNormal, bs.wi) <= 0.0) break;
     vec3 stepWeight = bs.weight;  // what this bounce multiplies into the path from v
     if (depth == 1u && fromSecondVertex) {
-      rrScale = bs.weight;
+      firstWeight = bs.weight;
     } else {
       throughput *= bs.weight;
       stepWeight = throughput;
@@ -253,7 +257,7 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
     // The emission just found closes a path of `depth` reflections, the last this loop may count.
     if (depth == pc.maxBounces) break;
     v = vertexFromHit(h, bs.wi);
-    vec3 full = throughput * rrScale;
+    vec3 full = throughput * firstWeight;
     if (max(full.x, max(full.y, full.z)) <= 0.0) break;
   }
   return radiance;

@@ -83,12 +83,12 @@ TEST_F(RayCounters, CountsEachPassesRaysExactly) {
   EXPECT_EQ(withPaths.at("gbuffer"), uint64_t(kW) * kH);
 }
 
-// ReSTIR GI's initial pass follows the path tracer's stream: the same first bounce, the same
-// next-event estimates and the Russian roulette on the same path throughput (pathRadiance's
-// rrScale), so with the same seed and frame it traces exactly the rays the indirect pass does.
-// (Before rrScale its roulette after x_s saw the throughput from x_s on and always survived
-// there: 27 % more rays on builtin:default.) The camera looks down inside a closed box, so
-// paths go on until the roulette or the bounce limit ends them.
+// ReSTIR GI's initial pass follows the path tracer's stream: the same first bounce and the same
+// next-event estimates, so without Russian roulette (rr-start past the bounce limit) it traces
+// exactly the rays the indirect pass does. Its roulette sees the throughput from x_s on, not the
+// first bounce's weight (pathRadianceImpl: L_o(x_s) is reused at other receivers), so with the
+// roulette on its paths end less often: more rays, never fewer. The camera looks down inside a
+// closed box, so paths go on until the roulette or the bounce limit ends them.
 TEST_F(RayCounters, GiInitialTracesThePathTracersRays) {
   TestScene t;
   const scene::Material white = makeMaterial({0.85f, 0.85f, 0.85f, 1}, 0.7f, 0);
@@ -123,7 +123,18 @@ TEST_F(RayCounters, GiInitialTracesThePathTracersRays) {
   const uint64_t surface = path.at("shade");
   EXPECT_EQ(surface, uint64_t(kW) * kH) << "the floor must fill the image";
   EXPECT_GT(path.at("indirect"), surface * 4) << "paths must go on past their first bounces for the roulette to matter";
-  EXPECT_EQ(gi.at("gi-initial"), path.at("indirect"));
+  // The first bounce's weight (0.85 x the BRDF sampling weight) is out of GI's roulette.
+  EXPECT_GT(gi.at("gi-initial"), path.at("indirect") * 21 / 20);
+  // No roulette: the same rays.
+  rs.indirect.rrStart = rs.indirect.bounces + 1;
+  rs.indirect.mode = passes::IndirectMode::Path;
+  r.applySettings(rs);
+  const auto pathNoRr = counted();
+  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  r.applySettings(rs);
+  const auto giNoRr = counted();
+  EXPECT_GT(pathNoRr.at("indirect"), path.at("indirect"));
+  EXPECT_EQ(giNoRr.at("gi-initial"), pathNoRr.at("indirect"));
 }
 
 // `restir bench` reports each tracing pass's rays per frame, and with --trace-limits the bare

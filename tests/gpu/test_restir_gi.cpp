@@ -429,6 +429,15 @@ void dumpGiFrame(render::Renderer& r, const ImageF& reference, const std::string
                              prefix, k, i % m.width, i / m.width, e[size_t(k)].first / sumE, mean3(ind), mean3(reference),
                              m.rgba[4 * i], w.rgba[4 * i], dist.rgba[4 * i], radiance.rgba[4 * i]);
   }
+  {
+    // The worst pixel's surface (G-buffer AOVs).
+    const size_t i = e[0].second;
+    const ImageF pos = r.readback(Aov::Position), nrm = r.readback(Aov::Normal), alb = r.readback(Aov::Albedo),
+                 rough = r.readback(Aov::Roughness), metal = r.readback(Aov::Metalness);
+    const auto v3 = [&](const ImageF& im) { return fmt::format("({:.3f}, {:.3f}, {:.3f})", im.rgba[4 * i], im.rgba[4 * i + 1], im.rgba[4 * i + 2]); };
+    std::cout << fmt::format("gi-dump {} worst 0 surface: position {}, normal {}, albedo {}, roughness {:.3f}, metalness {:.3f}\n",
+                             prefix, v3(pos), v3(nrm), v3(alb), rough.rgba[4 * i], metal.rgba[4 * i]);
+  }
   std::cout << fmt::format("gi-dump {}: mean M {:.4f}, mean W {:.5g}; share M<=0.5 {:.4f}, <=1.5 {:.4f}, <=2.5 {:.4f}, "
                            "<=5.5 {:.4f}, <=20.5 {:.4f}, <=60.5 {:.4f}, more {:.4f}\n",
                            prefix, sumM / double(pixels), sumW / double(pixels), share[0], share[1], share[2], share[3],

@@ -29,9 +29,9 @@ void main() {
   PathVertex v = vertexFromGBuffer(g);
 
   // The indirect pass's path, same numbers in the same order (pathRadianceFromSecondVertex): the
-  // first bounce, the next-event estimates and the Russian roulette (on the throughput from x_v)
-  // are the path tracer's, so --gi-reuse none traces the rays --indirect path does and renders
-  // its image up to the contribution clamp, which here sees the throughput from x_s on.
+  // first bounce and the next-event estimates are the path tracer's; the Russian roulette and the
+  // contribution clamp see the throughput from x_s on (L_o(x_s) is reused at other receivers), so
+  // --gi-reuse none renders the path tracer's image in expectation, with somewhat longer paths.
   Rng rng = rngInit(uvec2(pixel), pc.frameIndex, pcgHash(pc.seed + kSeedIndirect));
   bool hit;
   vec3 radiance = pathRadianceFromSecondVertex(v, rng, hit);
