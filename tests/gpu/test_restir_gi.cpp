@@ -383,8 +383,9 @@ struct QualityFrame {
 };
 
 // The quality test's RESTIR_GI_QUALITY_DUMP: the frame's GI AOVs and the reference as EXR under
-// `prefix`, and one line with the share of pixels per confidence band of the final reservoir
-// (how much history and reuse each pixel got) and its mean M and W.
+// `prefix`; the five worst pixels against the reference with what their reservoirs hold, and the
+// worst one's surface; and one line with the share of pixels per confidence band of the final
+// reservoir (how much history and reuse each pixel got) and its mean M and W.
 void dumpGiFrame(render::Renderer& r, const ImageF& reference, const std::string& prefix) {
   std::filesystem::create_directories(std::filesystem::path(prefix).parent_path());
   const ImageF m = r.readback(Aov::GiReservoirM), w = r.readback(Aov::GiReservoirW);
@@ -420,16 +421,17 @@ void dumpGiFrame(render::Renderer& r, const ImageF& reference, const std::string
     e[i] = {ei, i};
     sumE += ei;
   }
-  std::partial_sort(e.begin(), e.begin() + 5, e.end(), std::greater<>());
-  for (int k = 0; k < 5; ++k) {
-    const size_t i = e[size_t(k)].second;
+  const size_t worst = std::min<size_t>(5, pixels);
+  std::partial_sort(e.begin(), e.begin() + ptrdiff_t(worst), e.end(), std::greater<>());
+  for (size_t k = 0; k < worst; ++k) {
+    const size_t i = e[k].second;
     const auto mean3 = [&](const ImageF& im) { return (im.rgba[4 * i] + im.rgba[4 * i + 1] + im.rgba[4 * i + 2]) / 3.0; };
     std::cout << fmt::format("gi-dump {} worst {}: ({}, {}) share {:.4f}, test {:.4g}, reference {:.4g}, M {:.2f}, W {:.4g}, "
                              "sample distance {:.4g}, L_o luminance {:.4g}\n",
-                             prefix, k, i % m.width, i / m.width, e[size_t(k)].first / sumE, mean3(ind), mean3(reference),
+                             prefix, k, i % m.width, i / m.width, e[k].first / sumE, mean3(ind), mean3(reference),
                              m.rgba[4 * i], w.rgba[4 * i], dist.rgba[4 * i], radiance.rgba[4 * i]);
   }
-  {
+  if (pixels > 0) {
     // The worst pixel's surface (G-buffer AOVs).
     const size_t i = e[0].second;
     const ImageF pos = r.readback(Aov::Position), nrm = r.readback(Aov::Normal), alb = r.readback(Aov::Albedo),
