@@ -218,12 +218,12 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
     // Directions below the geometric surface cannot leave it (the light side test of
     // evaluateLightSample rejects the same ones).
     if (!(bs.pdf > 0.0) || dot(v.geoNormal, bs.wi) <= 0.0) break;
-    vec3 stepWeight = bs.weight;  // what this bounce multiplies into the path from v
+    // At depth 1 (before any roulette: pc.rrStart >= 2) the path's weight from v is bs.weight,
+    // which is what the one-reflection paths below carry.
     if (depth == 1u && fromSecondVertex) {
       firstWeight = bs.weight;
     } else {
       throughput *= bs.weight;
-      stepWeight = throughput;
     }
     if (!traceBounce(v, bs.wi)) {
       // Escaped: the environment's radiance, MIS-weighted against its next-event estimate.
@@ -231,7 +231,7 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
         vec3 le = environmentRadiance(bs.wi);
         if (depth >= firstCounted) radiance += clampContribution(throughput * le * environmentWeightFor(pc.source, 1.0, bs.pdf, bs.wi));
         if (depth == 1u && misDirect) {
-          PATH_ONE_REFLECTION(stepWeight * le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi));
+          PATH_ONE_REFLECTION(bs.weight * le * environmentWeightFor(pc.directMisSource, pc.directMisBoost, bs.pdf, bs.wi));
         }
       }
       break;
@@ -246,7 +246,7 @@ vec3 pathRadianceImpl(PathVertex v, uint firstCounted, bool fromSecondVertex, in
     if (depth == 1u && misDirect && emits) {
       float w = emissionWeightFor(pc.directMisSource, pc.directMisBoost, emitterLightIndex(hit), bs.pdf, hit.hitT,
                                   abs(dot(h.geoNormal, bs.wi)));
-      PATH_ONE_REFLECTION(stepWeight * h.emission * w);
+      PATH_ONE_REFLECTION(bs.weight * h.emission * w);
     }
     if (depth == 1u && fromSecondVertex) {
       firstHit = true;

@@ -57,6 +57,15 @@ ImageF luminanceImage(const ImageF& image) {
   return out;
 }
 
+double pixelRelativeError(const float* a, const float* b, double epsilon) {
+  double rel = 0.0;
+  for (size_t c = 0; c < 3; ++c) {
+    const double d = double(a[c]) - double(b[c]);
+    rel += d * d / (double(b[c]) * b[c] + epsilon);
+  }
+  return rel / 3.0;
+}
+
 ImageError compareImages(const ImageF& test, const ImageF& reference, double epsilon) {
   requireSameSize(test, reference);
   const size_t pixelCount = size_t(test.width) * test.height;
@@ -68,18 +77,16 @@ ImageError compareImages(const ImageF& test, const ImageF& reference, double eps
   double worst = -1.0;
   size_t worstIndex = 0;
   for (size_t i = 0; i < pixelCount; ++i) {
-    double rel = 0.0;
     for (size_t c = 0; c < 3; ++c) {
       const double a = test.rgba[i * 4 + c];
       const double b = reference.rgba[i * 4 + c];
-      const double d2 = (a - b) * (a - b);
-      rel += d2 / (b * b + epsilon);
-      sqSum += d2;
+      sqSum += (a - b) * (a - b);
       sumA += a;
       sumB += b;
     }
+    const double rel = pixelRelativeError(&test.rgba[i * 4], &reference.rgba[i * 4], epsilon);
     relSum += rel;
-    const double e = std::isnan(rel) ? std::numeric_limits<double>::infinity() : rel / 3.0;
+    const double e = std::isnan(rel) ? std::numeric_limits<double>::infinity() : rel;
     pixelRel[i] = e;
     if (e > worst) {
       worst = e;
@@ -88,7 +95,7 @@ ImageError compareImages(const ImageF& test, const ImageF& reference, double eps
   }
   const double n = double(pixelCount) * 3.0;
   const double mse = sqSum / n;
-  result.relMse = relSum / n;
+  result.relMse = relSum / double(pixelCount);
   result.rmse = std::sqrt(mse);
   result.psnr = mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
   result.meanA = sumA / n;
@@ -106,7 +113,7 @@ ImageError compareImages(const ImageF& test, const ImageF& reference, double eps
   const size_t worstCount = (pixelCount + 99) / 100;
   double worstSum = 0.0;
   for (size_t i = 0; i < worstCount; ++i) worstSum += pixelRel[i];
-  const double total = relSum / 3.0;
+  const double total = relSum;
   result.worstPercentShare = total > 0.0 ? std::min(1.0, worstSum / total) : 0.0;
   if (!std::isfinite(total)) result.worstPercentShare = std::numeric_limits<double>::quiet_NaN();
   // percentile() of core/stats.h on the ascending order: rank 0.99 (N - 1) from the bottom.
@@ -125,12 +132,7 @@ ImageF errorHeatmap(const ImageF& test, const ImageF& reference, double epsilon)
   ImageF heatmap(test.width, test.height);
   for (uint32_t y = 0; y < test.height; ++y) {
     for (uint32_t x = 0; x < test.width; ++x) {
-      const float* a = test.at(x, y);
-      const float* b = reference.at(x, y);
-      double rel = 0.0;
-      for (int c = 0; c < 3; ++c)
-        rel += (a[c] - b[c]) * double(a[c] - b[c]) / (b[c] * double(b[c]) + epsilon);
-      rel /= 3.0;
+      const double rel = pixelRelativeError(test.at(x, y), reference.at(x, y), epsilon);
       // log10(0) = -inf clamps to the bottom of the ramp.
       const double t = (std::log10(rel) - kHeatmapLog10Min) / (kHeatmapLog10Max - kHeatmapLog10Min);
       const std::array<float, 3> rgb = inferno(std::isnan(t) ? 1.0f : float(t));

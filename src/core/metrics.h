@@ -27,6 +27,10 @@ struct ImageError {
 
 constexpr double kRelMseEpsilon = 0.01;
 
+// Pixel i's relative squared error e_i: the mean over RGB of (a - b)^2 / (b^2 + epsilon), for
+// the RGBA pixels a (test) and b (reference). NaN when a channel of a is NaN.
+double pixelRelativeError(const float* a, const float* b, double epsilon = kRelMseEpsilon);
+
 // Throws restir::Error if the sizes differ. A non-finite e_i (NaN or infinity in the test image)
 // counts as the largest error in the worst-pixel statistics.
 ImageError compareImages(const ImageF& test, const ImageF& reference,

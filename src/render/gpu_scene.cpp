@@ -289,9 +289,10 @@ void GpuScene::recordUpdate(VkCommandBuffer cmd, float frame) {
   auto* records = static_cast<InstanceRecord*>(m_instances.mapped());
   if (m_built && (!m_hasMotion || frame == m_lastFrame)) {
     // Nothing moved since the frame rendered last (a paused animation): no TLAS build, and the
-    // instances were where they are now, so the motion they showed then is gone.
-    if (m_hasMotion) {
+    // instances were where they are now, so the motion they showed then is gone (cleared once).
+    if (m_hasMotion && !m_motionCleared) {
       for (uint32_t t = 0; t < m_tlasInstances.size(); ++t) records[t].prevWorldFromWorld = glm::mat4(1.0f);
+      m_motionCleared = true;
     }
     return;
   }
@@ -333,6 +334,7 @@ void GpuScene::recordUpdate(VkCommandBuffer cmd, float frame) {
   }
   m_tlas->recordBuild(cmd, instances);
   m_built = true;
+  m_motionCleared = false;
   m_lastFrame = frame;
 }
 

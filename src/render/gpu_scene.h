@@ -75,6 +75,7 @@ class GpuScene {
   GpuSceneStats m_stats;
   bool m_hasMotion = false;
   bool m_built = false;
+  bool m_motionCleared = false;  // prevWorldFromWorld set to the identity since the last build (paused)
   float m_lastFrame = -1.0f;
 };
 

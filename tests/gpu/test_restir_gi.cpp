@@ -154,33 +154,43 @@ INSTANTIATE_TEST_SUITE_P(Scenes, RestirGiConvergence,
                                            GiCase{"Bleed", passes::BiasMode::Biased}),
                          [](const auto& p) { return caseName(p.param); });
 
-class RestirGiReservoirs : public GpuTest {};
+class RestirGiReservoirs : public GpuTest {
+ protected:
+  // ReSTIR GI over cheap direct lighting (one power-sampled light; not under test).
+  static render::RendererSettings giSettings(uint32_t width, uint32_t height) {
+    render::RendererSettings rs;
+    rs.width = width;
+    rs.height = height;
+    rs.direct.mode = passes::DirectMode::Power;
+    rs.indirect.mode = passes::IndirectMode::RestirGi;
+    return rs;
+  }
+  // Frames 0 .. frames - 1 of a still camera.
+  static void renderStill(render::Renderer& r, const scene::Camera& camera, uint32_t frames) {
+    for (uint32_t f = 0; f < frames; ++f) {
+      render::FrameInput in;
+      in.camera = in.prevCamera = camera;
+      in.frameIndex = f;
+      r.render(in);
+    }
+  }
+};
 
 // Temporal reuse alone with a still camera: every frame streams this frame's one candidate and
 // the history, so after F frames the final M is F wherever the surface was seen (M cap 20 not
-// reached); W, the reconnection length and L_o's luminance are positive where a sample exists.
-// The AOVs read back what the pass wrote.
+// reached); W and the reconnection length are positive where a sample exists. The AOVs read
+// back what the pass wrote.
 TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
   const scene::Scene s = scene::loadScene("builtin:bleed");
-  render::RendererSettings rs;
-  rs.width = 24;
-  rs.height = 16;
-  rs.direct.mode = passes::DirectMode::Power;
-  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  render::RendererSettings rs = giSettings(24, 16);
   rs.restirGi.reuse = passes::ReuseMode::Temporal;
   render::Renderer r(gpuContext(), s, rs);
   EXPECT_EQ(imageMean(r.readback(Aov::GiReservoirM)), 0.0) << "black before the pass ran";
   const uint32_t F = 6;
-  for (uint32_t f = 0; f < F; ++f) {
-    render::FrameInput in;
-    in.camera = in.prevCamera = s.cameras.at(0);
-    in.frameIndex = f;
-    r.render(in);
-  }
+  renderStill(r, s.cameras.at(0), F);
   const ImageF m = r.readback(Aov::GiReservoirM), w = r.readback(Aov::GiReservoirW),
-               d = r.readback(Aov::GiSampleDistance), l = r.readback(Aov::GiSampleRadiance),
-               depth = r.readback(Aov::Depth);
-  size_t surfaces = 0, exact = 0, withSample = 0, consistent = 0, lit = 0, radianceWithoutSample = 0;
+               d = r.readback(Aov::GiSampleDistance), depth = r.readback(Aov::Depth);
+  size_t surfaces = 0, exact = 0, withSample = 0, consistent = 0;
   for (uint32_t y = 0; y < m.height; ++y)
     for (uint32_t x = 0; x < m.width; ++x) {
       if (depth.at(x, y)[0] <= 0.0f) continue;
@@ -189,19 +199,47 @@ TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
       if (w.at(x, y)[0] > 0.0f) {
         ++withSample;
         consistent += d.at(x, y)[0] > 0.0f && d.at(x, y)[0] < 8.0f;  // inside the 4 x 3 x 4 m room
-        lit += std::isfinite(l.at(x, y)[0]) && l.at(x, y)[0] > 0.0f;
-      } else {
-        radianceWithoutSample += l.at(x, y)[0] != 0.0f;
       }
     }
   EXPECT_EQ(surfaces, size_t(m.width) * m.height) << "a closed room";
   EXPECT_GE(exact, surfaces * 95 / 100);
   EXPECT_GE(withSample, surfaces * 80 / 100);
   EXPECT_EQ(consistent, withSample);
-  // L_o(x_s) of a sample in the lit room: its luminance, positive for most samples (x_s sees the
-  // light directly or through a wall), none without a sample.
-  EXPECT_GE(lit, withSample * 90 / 100);
-  EXPECT_EQ(radianceWithoutSample, 0u);
+}
+
+// gi-sample-radiance is the luminance of the L_o that gi-shade shaded. With the Lambert lobe
+// alone the indirect AOV is (albedo / pi) cos V L_o W per channel, so indirect / (albedo / pi W)
+// has luminance cos V lum(L_o): at most lum(L_o) (to the half floats' rounding, 2^-11 a value,
+// so 1 %), and near it where the sample lies along the normal. A constant, or another channel,
+// fails one of the two.
+TEST_F(RestirGiReservoirs, SampleRadianceIsTheShadedSamplesLuminance) {
+  const scene::Scene s = scene::loadScene("builtin:bleed");
+  render::RendererSettings rs = giSettings(24, 16);
+  rs.direct.lambertOnly = true;
+  render::Renderer r(gpuContext(), s, rs);
+  renderStill(r, s.cameras.at(0), 4);
+  const ImageF ind = r.readback(Aov::Indirect), albedo = r.readback(Aov::Albedo), w = r.readback(Aov::GiReservoirW),
+               l = r.readback(Aov::GiSampleRadiance);
+  size_t samples = 0, withoutSampleNonZero = 0;
+  double largestCosine = 0.0;
+  for (uint32_t y = 0; y < ind.height; ++y)
+    for (uint32_t x = 0; x < ind.width; ++x) {
+      const float W = w.at(x, y)[0], lum = l.at(x, y)[0];
+      if (!(W > 0.0f)) {
+        withoutSampleNonZero += lum != 0.0f;
+        continue;
+      }
+      ASSERT_TRUE(std::isfinite(lum) && lum > 0.0f) << x << "," << y;
+      ++samples;
+      glm::vec3 cosVL;
+      for (int c = 0; c < 3; ++c) cosVL[c] = ind.at(x, y)[c] / (albedo.at(x, y)[c] * float(shared::kInvPi) * W);
+      const double cosine = shared::luminance(cosVL) / lum;
+      EXPECT_LE(cosine, 1.01) << x << "," << y;
+      largestCosine = std::max(largestCosine, cosine);
+    }
+  EXPECT_GE(samples, size_t(ind.width) * ind.height * 80 / 100);
+  EXPECT_EQ(withoutSampleNonZero, 0u);
+  EXPECT_GT(largestCosine, 0.8);
 }
 
 // Spatial reuse takes --gi-disocclusion-neighbors neighbours where temporal reuse found no
@@ -211,11 +249,7 @@ TEST_F(RestirGiReservoirs, ConfidenceCountsTheFramesOfTemporalReuse) {
 // accepts most of them (a 3 px radius). On the second frame the history is there: back to 5.
 TEST_F(RestirGiReservoirs, DisocclusionTakesMoreSpatialNeighbours) {
   const scene::Scene s = scene::loadScene("builtin:bleed");
-  render::RendererSettings rs;
-  rs.width = 32;
-  rs.height = 24;
-  rs.direct.mode = passes::DirectMode::Power;
-  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  render::RendererSettings rs = giSettings(32, 24);
   rs.restirGi.spatialRadius = 3.0f;
   auto maxM = [&](uint32_t disocclusion) {
     rs.restirGi.disocclusionNeighbors = disocclusion;
@@ -244,11 +278,7 @@ TEST_F(RestirGiReservoirs, DisocclusionTakesMoreSpatialNeighbours) {
 // depth a frame): the depth test undoes the instance's motion, so M counts the frames.
 TEST_F(RestirGiReservoirs, TemporalReuseFollowsAnInstanceMovingAlongTheView) {
   ApproachingFloorScene sc;
-  render::RendererSettings rs;
-  rs.width = 24;
-  rs.height = 16;
-  rs.direct.mode = passes::DirectMode::Power;
-  rs.indirect.mode = passes::IndirectMode::RestirGi;
+  render::RendererSettings rs = giSettings(24, 16);
   rs.restirGi.reuse = passes::ReuseMode::Temporal;
   render::Renderer r(gpuContext(), sc.t.scene, rs);
   for (uint32_t f = 0; f < 4; ++f) {
@@ -413,13 +443,8 @@ void dumpGiFrame(render::Renderer& r, const ImageF& reference, const std::string
   std::vector<std::pair<double, size_t>> e(pixels);
   double sumE = 0.0;
   for (size_t i = 0; i < pixels; ++i) {
-    double ei = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      const double d = double(ind.rgba[4 * i + c]) - reference.rgba[4 * i + c];
-      ei += d * d / (double(reference.rgba[4 * i + c]) * reference.rgba[4 * i + c] + kRelMseEpsilon) / 3.0;
-    }
-    e[i] = {ei, i};
-    sumE += ei;
+    e[i] = {pixelRelativeError(&ind.rgba[4 * i], &reference.rgba[4 * i]), i};
+    sumE += e[i].first;
   }
   const size_t worst = std::min<size_t>(5, pixels);
   std::partial_sort(e.begin(), e.begin() + ptrdiff_t(worst), e.end(), std::greater<>());

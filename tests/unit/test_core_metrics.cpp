@@ -126,6 +126,14 @@ restir::ImageF imageWithPixelErrors(const std::vector<double>& errors, uint32_t 
 
 }  // namespace
 
+TEST(CoreMetrics, PixelRelativeErrorIsTheMeanOverRgb) {
+  // (a - b)^2 / (b^2 + epsilon) per channel: 1 / 1.01, 0, 0.25 / 0.01; alpha is ignored.
+  const float a[4] = {2.0f, 1.0f, 0.5f, 7.0f}, b[4] = {1.0f, 1.0f, 0.0f, 0.0f};
+  EXPECT_NEAR(restir::pixelRelativeError(a, b), (1.0 / 1.01 + 25.0) / 3.0, 1e-12);
+  const float nan[4] = {std::nanf(""), 0.0f, 0.0f, 1.0f};
+  EXPECT_TRUE(std::isnan(restir::pixelRelativeError(nan, b)));
+}
+
 TEST(CoreMetrics, WorstStatisticsOfIdenticalImagesAreZero) {
   const restir::ImageF image = constantImage(10, 10, 0.3f, 0.6f, 0.9f);
   const restir::ImageError e = restir::compareImages(image, image);

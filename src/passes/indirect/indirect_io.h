@@ -35,7 +35,7 @@ struct PathTracingConstants {
   uint candidates;        // RIS candidates per next-event estimate (1 = plain light sampling)
   uint lobes;             // kLobe* of brdf.h
   uint maxBounces;        // longest path, in reflections (1 = direct lighting only; pbrt's maxDepth)
-  uint rrStart;           // Russian roulette before continuing from the vertex of this reflection index on
+  uint rrStart;           // Russian roulette before continuing from the vertex of this reflection index on (>= 2)
   float clampMax;         // each contribution's largest channel is clamped to this; 0 = off
   uint frameIndex;        // seeds the random streams (indirect: frame; reference: first sample index)
   uint seed;              // the user's --seed (hashed into every stream)
