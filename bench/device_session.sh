@@ -20,7 +20,8 @@
 #                   options (e.g. "--scenes cornell --gi-disocclusion-neighbors 10"), GI_TAG: a
 #                   suffix for its result folder
 #     gi-energy     bench/gi_energy.sh: ReSTIR GI's image mean (biased, unbiased) against the path
-#                   tracer's on CornellBox at 1920x1080, 512 accumulated frames a mode
+#                   tracer's on CornellBox at 1920x1080, 512 accumulated frames a mode; env
+#                   GI_ENERGY_ARGS: more restir options for the GI runs
 #     fv            DI passes with --final-visibility-reuse off / on (many-lights 3.4M, 1M,
 #                   builtin:default, small-lights) and its error in the quality benchmark;
 #                   fv:bench: only the many-lights passes
@@ -131,7 +132,9 @@ for stage in "$@"; do
     gi-energy)
       # ReSTIR GI's image mean against the path tracer's at 1080p (issue 16's 1 % / 3 %).
       mkdir -p "$OUT/gi_energy"
-      timeout 200 bench/gi_energy.sh --bin "$BIN" --out "$OUT/gi_energy" > "$OUT/gi_energy/table.txt" 2>&1
+      timeout 200 bench/gi_energy.sh --bin "$BIN" --gi-args "${GI_ENERGY_ARGS:-}" --out "$OUT/gi_energy" \
+        > "$OUT/gi_energy/table.txt" 2>&1
+      [ -n "${GI_ENERGY_ARGS:-}" ] && echo "gi-energy with ${GI_ENERGY_ARGS}:" >> "$SUMMARY"
       cat "$OUT/gi_energy/table.txt" >> "$SUMMARY" ;;
     fv|fv:bench)
       # Final-visibility reuse (#13): the DI passes with it off and on, and (fv, not fv:bench) its

@@ -4,11 +4,14 @@
 # and the image means of restir-gi (biased, unbiased) and of direct lighting alone against the
 # path tracer's, from `restir compare`. The indirect share of the error follows:
 # (mean_gi - mean_path) / (mean_path - mean_direct).
-#   usage: bench/gi_energy.sh [--frames R] [--size WxH] [--seed S] [--bin .gpu/restir-headless] [--out DIR]
+#   usage: bench/gi_energy.sh [--frames R] [--size WxH] [--seed S] [--gi-args "OPTIONS"] [--bin .gpu/restir-headless]
+#                             [--out DIR]
+#   --gi-args: more restir options for both ReSTIR GI runs (e.g. "--gi-boiling-filter 0.2").
 #   env SHARED: the folder holding scenes/ (default .gpu/shared).
 set -euo pipefail
 FRAMES=512
 SEED=0
+GI_ARGS=
 SIZE=1920x1080
 BIN=.gpu/restir-headless
 OUT=${OUT:-out/gi_energy}
@@ -18,9 +21,10 @@ while [ $# -gt 0 ]; do
     --frames) FRAMES=$2; shift 2 ;;
     --size) SIZE=$2; shift 2 ;;
     --seed) SEED=$2; shift 2 ;;
+    --gi-args) GI_ARGS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
-    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "gi_energy: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -34,8 +38,9 @@ run() {  # name, restir render arguments
     --out "$OUT/$1.exr" "${@:2}" > "$OUT/$1.log" 2>&1 || { echo "gi_energy: $1 failed (see $OUT/$1.log)" >&2; exit 1; }
 }
 run path --indirect path
-run gi_biased --indirect restir-gi --gi-bias biased
-run gi_unbiased --indirect restir-gi --gi-bias unbiased
+read -r -a EXTRA <<< "$GI_ARGS"
+run gi_biased --indirect restir-gi --gi-bias biased "${EXTRA[@]}"
+run gi_unbiased --indirect restir-gi --gi-bias unbiased "${EXTRA[@]}"
 run direct --indirect off
 mean() { "$BIN" compare "$OUT/$1.exr" "$OUT/path.exr" | awk '/^mean:/{print $2, $3}'; }
 read -r direct path < <(mean direct)

@@ -10,7 +10,7 @@
 #
 #   usage: bench/gi_quality.sh [--size WxH] [--ref-frames R] [--warmup W] [--scenes cornell,default]
 #                              [--gi-bias biased|unbiased] [--gi-disocclusion-neighbors K]
-#                              [--gi-spatial-radius PX] [--seeds N] [--bin build/restir]
+#                              [--gi-spatial-radius PX] [--gi-boiling-filter S] [--seeds N] [--bin build/restir]
 #                              [--tests build/tests/restir_gpu_tests] [--out DIR]
 #   defaults: 1920x1080, 128 reference frames, frame 31 measured (32 frames of history), 4 seeds,
 #   both scenes.
@@ -23,6 +23,7 @@ SCENES=cornell,default
 GI_BIAS=  # empty: the renderer's default
 GI_DISOCCLUSION=  # empty: the renderer's default
 GI_RADIUS=  # empty: the renderer's default
+GI_BOILING=  # empty: the renderer's default
 SEEDS=4
 BIN=build/restir
 TESTS=build/tests/restir_gpu_tests
@@ -38,6 +39,7 @@ while [ $# -gt 0 ]; do
     --gi-bias) GI_BIAS=$2; shift 2 ;;
     --gi-disocclusion-neighbors) GI_DISOCCLUSION=$2; shift 2 ;;
     --gi-spatial-radius) GI_RADIUS=$2; shift 2 ;;
+    --gi-boiling-filter) GI_BOILING=$2; shift 2 ;;
     --seeds) SEEDS=$2; shift 2 ;;
     --bin) BIN=$2; shift 2 ;;
     --tests) TESTS=$2; shift 2 ;;
@@ -68,6 +70,7 @@ for s in "${LIST[@]}"; do
     [ "$mode" = restir-gi ] && [ -n "$GI_BIAS" ] && bias=(--gi-bias "$GI_BIAS")
     [ "$mode" = restir-gi ] && [ -n "$GI_DISOCCLUSION" ] && bias+=(--gi-disocclusion-neighbors "$GI_DISOCCLUSION")
     [ "$mode" = restir-gi ] && [ -n "$GI_RADIUS" ] && bias+=(--gi-spatial-radius "$GI_RADIUS")
+    [ "$mode" = restir-gi ] && [ -n "$GI_BOILING" ] && bias+=(--gi-boiling-filter "$GI_BOILING")
     "$BIN" bench --scene "$(scene_arg "$s")" --width "$W" --height "$H" --indirect "$mode" "${bias[@]}" --frames 100 --warmup 20 \
       --json "$OUT/bench_${s}_${mode}.json" > "$OUT/bench_${s}_${mode}.log" 2>&1 || die "bench $s $mode failed (see $OUT)"
   done
@@ -77,6 +80,7 @@ done
 [ -n "$GI_BIAS" ] && export RESTIR_GI_QUALITY_BIAS="$GI_BIAS"
 [ -n "$GI_DISOCCLUSION" ] && export RESTIR_GI_QUALITY_DISOCCLUSION="$GI_DISOCCLUSION"
 [ -n "$GI_RADIUS" ] && export RESTIR_GI_QUALITY_RADIUS="$GI_RADIUS"
+[ -n "$GI_BOILING" ] && export RESTIR_GI_QUALITY_BOILING="$GI_BOILING"
 export RESTIR_GI_QUALITY_SEEDS="$SEEDS"
 RESTIR_SHARED_DIR="$SHARED" RESTIR_GI_QUALITY_SIZE="$SIZE" RESTIR_GI_QUALITY_REF="$REF" RESTIR_GI_QUALITY_WARMUP="$WARMUP" \
   RESTIR_GI_QUALITY_SCENES="$SCENES" "$TESTS" --gtest_also_run_disabled_tests \

@@ -113,10 +113,14 @@ RT_FN bool similarMaterial(ShadingSurface a, ShadingSurface b, float threshold) 
 
 // Boiling filter (RTXDI's RTXDI_BoilingFilter): a reservoir whose weight exceeds
 // boilingFilterMultiplier(strength) x the mean non-zero weight of its 16 x 16 pixel group is
-// emptied, so a rare high-weight sample cannot spread through reuse. The multiplier is
+// dropped, so a rare high-weight sample cannot spread through reuse (direct lighting puts the
+// pixel's initial reservoir of this frame in its place, ReSTIR GI empties it; the group test
+// is glsl/boiling_filter.glsl). The multiplier is
 // 10 / strength - 9 for strength in (0, 1]: 1 at strength 1 (the strictest: anything above the
 // mean goes), 41 at 0.2 (RTXDI's default), growing without bound as strength falls to 0, and
 // strength 0 turns the filter off. The weight is reservoirBoilingWeight.
+RT_CONST uint kBoilingFilterGroupSize = 16u;  // 16 x 16 pixels share one mean weight
+
 RT_FN float boilingFilterMultiplier(float strength) {
   if (!(strength > 0.0f)) return 3.0e38f;
   return 10.0f / min(strength, 1.0f) - 9.0f;

@@ -56,6 +56,10 @@ RT_FN GiReservoir giReservoirEmpty() {
 RT_FN bool giReservoirHasSample(GiReservoir r) { return r.targetPdf > 0.0f; }
 RT_FN bool giReservoirValid(GiReservoir r) { return r.targetPdf > 0.0f && r.W > 0.0f; }
 
+// pHat(Y) W: the reservoir's estimate of its own receiver's target integral, the weight the
+// boiling filter compares (resampling.h boilingFilterMultiplier; 0 when empty).
+RT_FN float giReservoirBoilingWeight(GiReservoir r) { return giReservoirValid(r) ? r.targetPdf * r.W : 0.0f; }
+
 // Streams the sample of `src` into `dst` with resampling weight w (Bitterli 2020, Algorithm 2,
 // "update"); targetHere is the sample's pHat at dst's receiver. With probability w / wSum the
 // sample replaces dst's. M is the caller's to count. Returns true when selected.

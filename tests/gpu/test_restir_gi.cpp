@@ -25,6 +25,7 @@
 #include "scene/camera_path.h"
 #include "scene/loader.h"
 #include "shared/denoise.h"
+#include "shared/resampling.h"
 
 namespace restir::test {
 namespace {
@@ -242,6 +243,79 @@ TEST_F(RestirGiReservoirs, SampleRadianceIsTheShadedSamplesLuminance) {
   EXPECT_GT(largestCosine, 0.8);
 }
 
+// The boiling filter empties exactly the reservoirs whose pHat W is above the multiplier times
+// their 16 x 16 group's mean non-zero pHat W, and leaves the others as they were. On the first
+// frame, with temporal reuse alone, the filtered reservoirs are the initial ones, so a run
+// without the filter (same seed, the same paths) shows every pixel's weight: with the Lambert
+// lobe alone pHat W = lum(f |n.w| L_o) W = lum(indirect) where the shading ray sees x_s (it
+// found it). Predicted from that run, the filtered run must have M = 0 and no indirect light
+// exactly where the weight is above the threshold, and the unfiltered pixel's M and light
+// elsewhere; pixels within 1 % of the threshold are left out (the indirect AOV is rgba16f), as
+// are groups with a pixel whose shading ray missed x_s (weight unknown).
+TEST_F(RestirGiReservoirs, BoilingFilterEmptiesReservoirsAboveTheGroupMean) {
+  const scene::Scene s = scene::loadScene("builtin:bleed");
+  const uint32_t G = shared::kBoilingFilterGroupSize, W = 4 * G, H = 3 * G;
+  render::RendererSettings rs = giSettings(W, H);
+  rs.direct.lambertOnly = true;
+  rs.restirGi.reuse = passes::ReuseMode::Temporal;
+  auto frame0 = [&](float strength, ImageF& indirect, ImageF& m) {
+    rs.restirGi.boilingFilterStrength = strength;
+    render::Renderer r(gpuContext(), s, rs);
+    renderStill(r, s.cameras.at(0), 1);
+    indirect = r.readback(Aov::Indirect);
+    m = r.readback(Aov::GiReservoirM);
+    return r.readback(Aov::GiReservoirW);
+  };
+  ImageF ind0, m0;
+  const ImageF w0 = frame0(0.0f, ind0, m0);
+  for (float strength : {1.0f, 0.7f}) {
+    ImageF ind, m;
+    frame0(strength, ind, m);
+    const double multiplier = shared::boilingFilterMultiplier(strength);
+    size_t checked = 0, emptied = 0, unknownGroups = 0;
+    for (uint32_t gy = 0; gy < H / G; ++gy)
+      for (uint32_t gx = 0; gx < W / G; ++gx) {
+        std::vector<double> weight;
+        double sum = 0.0;
+        size_t nonZero = 0;
+        bool unknown = false;
+        for (uint32_t y = gy * G; y < (gy + 1) * G; ++y)
+          for (uint32_t x = gx * G; x < (gx + 1) * G; ++x) {
+            const float* c = ind0.at(x, y);
+            const double wt = shared::luminance(glm::vec3(c[0], c[1], c[2]));
+            unknown |= w0.at(x, y)[0] > 0.0f && !(wt > 0.0);
+            weight.push_back(wt);
+            sum += wt;
+            nonZero += wt > 0.0;
+          }
+        if (unknown || nonZero == 0) {
+          ++unknownGroups;
+          continue;
+        }
+        const double threshold = multiplier * sum / double(nonZero);
+        size_t i = 0;
+        for (uint32_t y = gy * G; y < (gy + 1) * G; ++y)
+          for (uint32_t x = gx * G; x < (gx + 1) * G; ++x, ++i) {
+            if (std::abs(weight[i] - threshold) < 0.01 * threshold) continue;
+            ++checked;
+            if (weight[i] > threshold) {
+              ++emptied;
+              EXPECT_EQ(m.at(x, y)[0], 0.0f) << "strength " << strength << " at " << x << "," << y;
+              EXPECT_EQ(ind.at(x, y)[0] + ind.at(x, y)[1] + ind.at(x, y)[2], 0.0f) << x << "," << y;
+            } else {
+              EXPECT_EQ(m.at(x, y)[0], m0.at(x, y)[0]) << "strength " << strength << " at " << x << "," << y;
+              for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(ind.at(x, y)[ch], ind0.at(x, y)[ch]) << x << "," << y;
+            }
+          }
+      }
+    EXPECT_LE(unknownGroups, 1u) << "shading rays that miss their own x_s are rare";
+    EXPECT_GE(checked, size_t(W) * H * 9 / 10);
+    // Not vacuous: some reservoirs go, most stay (strength 1 drops everything above the mean).
+    EXPECT_GT(emptied, strength == 1.0f ? checked / 10 : 5) << "strength " << strength;
+    EXPECT_LT(emptied, checked / 2) << "strength " << strength;
+  }
+}
+
 // Spatial reuse takes --gi-disocclusion-neighbors neighbours where temporal reuse found no
 // history. On the first frame (no history anywhere) every canonical reservoir has M = 1 and so
 // has each neighbour, so the final M is 1 + the accepted neighbours: at most 6 with the 5
@@ -401,7 +475,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default), RESTIR_GI_QUALITY_BIAS
 // (biased or unbiased, default the renderer's), RESTIR_GI_QUALITY_DISOCCLUSION (--gi-disocclusion-neighbors,
 // default the renderer's), RESTIR_GI_QUALITY_RADIUS (--gi-spatial-radius, default the renderer's),
-// RESTIR_GI_QUALITY_REUSE (--gi-reuse) and RESTIR_GI_QUALITY_CAP (--gi-temporal-cap).
+// RESTIR_GI_QUALITY_REUSE (--gi-reuse), RESTIR_GI_QUALITY_CAP (--gi-temporal-cap) and
+// RESTIR_GI_QUALITY_BOILING (--gi-boiling-filter).
 
 uint32_t envUint(const char* name, uint32_t fallback) {
   const char* v = std::getenv(name);
@@ -553,6 +628,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
             << "RESTIR_GI_QUALITY_REUSE=" << reuse;
       }
       if (const char* cap = std::getenv("RESTIR_GI_QUALITY_CAP")) rs.restirGi.temporalCap = std::stof(cap);
+      if (const char* boil = std::getenv("RESTIR_GI_QUALITY_BOILING")) rs.restirGi.boilingFilterStrength = std::stof(boil);
       QualityFrame q[2];
       double worstShare[2] = {0.0, 0.0};
       std::string perSeed[2];

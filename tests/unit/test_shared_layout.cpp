@@ -196,7 +196,7 @@ TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
   RESTIR_EXPECT_PUSH_CONSTANTS(BilateralConstants, pad2, 8);
   RESTIR_EXPECT_PUSH_CONSTANTS(SvgfConstants, spatialHistory, 12);
   RESTIR_EXPECT_PUSH_CONSTANTS(PresentConstants, pad, 4);
-  RESTIR_EXPECT_PUSH_CONSTANTS(RestirGiConstants, disocclusionNeighbors, 18);
+  RESTIR_EXPECT_PUSH_CONSTANTS(RestirGiConstants, boilingFilterStrength, 19);
 }
 
 TEST(SharedLayout, PresampledLightIs64Bytes) {

@@ -8,31 +8,15 @@
 // next frame's history) when the strength is > 0.
 #define RESTIR_COMPUTE
 #include "passes/restir/restir_common.glsl"
-#include "shared/resampling.h"
+#include "glsl/boiling_filter.glsl"
 
 layout(local_size_x = kBoilingFilterGroupSize, local_size_y = kBoilingFilterGroupSize) in;
 
-const uint kGroupThreads = kBoilingFilterGroupSize * kBoilingFilterGroupSize;
-shared float sWeight[kGroupThreads];
-shared uint sCount[kGroupThreads];
-
 void main() {
   ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
-  uint t = gl_LocalInvocationIndex;
   bool inside = inScreen(pixel);
   float weight = inside ? reservoirBoilingWeight(loadReservoir(pc.inputSlice, pixel)) : 0.0;
-  sWeight[t] = weight;
-  sCount[t] = weight > 0.0 ? 1u : 0u;
-  barrier();
-  for (uint stride = kGroupThreads / 2u; stride > 0u; stride >>= 1u) {
-    if (t < stride) {
-      sWeight[t] += sWeight[t + stride];
-      sCount[t] += sCount[t + stride];
-    }
-    barrier();
-  }
-  float meanWeight = sCount[0] > 0u ? sWeight[0] / float(sCount[0]) : 0.0;
-  if (inside && weight > meanWeight * boilingFilterMultiplier(pc.boilingFilterStrength)) {
+  if (boilingFilterRejects(weight, pc.boilingFilterStrength) && inside) {
     storeReservoir(pc.outputSlice, pixel, loadReservoir(pc.initialSlice, pixel));
   }
 }

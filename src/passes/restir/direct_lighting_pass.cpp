@@ -10,6 +10,7 @@
 
 #include "frame/renderer_settings.h"
 #include "shared/brdf.h"
+#include "shared/resampling.h"
 #include "shared/reservoir.h"
 #include "shared/rng.h"
 

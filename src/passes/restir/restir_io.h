@@ -57,7 +57,6 @@ RT_CONST uint kFinalVisibilityOff = 0xFFFFFFFFu;
 RT_CONST uint kNoReservoirSlice = 0xFFFFFFFFu;  // a slice index that names none (ReservoirSlicePlan::kNone)
 RT_CONST uint kComputeGroupSize = 8u;  // 8x8 threads per group in the compute stages
 RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors and disocclusionNeighbors
-RT_CONST uint kBoilingFilterGroupSize = 16u;  // 16x16 pixels share one mean weight in the boiling filter
 
 // Push constants of every stage (<= 128 bytes).
 struct DirectLightingConstants {

@@ -74,4 +74,11 @@ GiSurface loadPrevGiSurface(ivec2 p) { return makeGiSurface(gbufferPrevSurface(p
 
 bool giSurfaceValid(GiSurface s) { return s.depth > 0.0; }
 
+// Whether a receiver takes part in reuse: with the specular lobe on, surfaces smoother than
+// minReuseRoughness keep their own sample (their lobe is too narrow for a neighbour's x_s to
+// land in it; the pixel's estimate is then the path tracer's).
+bool giSurfaceReuses(GiSurface s, uint lobes, float minReuseRoughness) {
+  return (lobes & kLobeSpecular) == 0u || s.r.shading.roughness >= minReuseRoughness;
+}
+
 #endif

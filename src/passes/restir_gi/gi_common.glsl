@@ -25,12 +25,8 @@ bool giSimilarSurface(GiSurface a, float expectedDepth, GiSurface b) {
   return dot(a.r.shading.normal, b.r.shading.normal) >= pc.normalThresholdCos;
 }
 
-// Whether a receiver takes part in reuse: with the specular lobe on, surfaces smoother than
-// minReuseRoughness keep their own sample (their lobe is too narrow for a neighbour's x_s to
-// land in it; the pixel's estimate is then the path tracer's).
-bool giReuses(GiSurface s) {
-  return (pc.lobes & kLobeSpecular) == 0u || s.r.shading.roughness >= pc.minReuseRoughness;
-}
+// Whether a receiver takes part in reuse (gi_bindings.glsl).
+bool giReuses(GiSurface s) { return giSurfaceReuses(s, pc.lobes, pc.minReuseRoughness); }
 
 // Whether the sample of r may be shifted between receivers at a and b (both ways).
 bool giShiftAllowed(vec3 a, vec3 b, GiReservoir r) {

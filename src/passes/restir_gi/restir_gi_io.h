@@ -35,7 +35,7 @@ RT_CONST uint kGiUnbiased = 1u;  // targets with visibility: rays from each inpu
 
 RT_CONST uint kGiMaxSpatialNeighbors = 16u;
 
-// Push constants of gi-temporal, gi-spatial and gi-shade (<= 128 bytes).
+// Push constants of gi-temporal, the boiling filter, gi-spatial and gi-shade (<= 128 bytes).
 struct RestirGiConstants {
   uint lobes;                // kLobe* of brdf.h in target and shading
   uint biasMode;             // kGiBiased / kGiUnbiased
@@ -56,6 +56,7 @@ struct RestirGiConstants {
   float minReuseRoughness;   // receivers smoother than this (perceptual roughness, with the specular lobe on) keep
                              // their own sample: the path tracer's estimate
   uint disocclusionNeighbors;  // spatial: k where temporal reuse found no history (M <= 1); 0: spatialNeighbors
+  float boilingFilterStrength;  // boiling filter on the temporal output: (0, 1], 0 = off (resampling.h)
 };
 
 RT_END_NAMESPACE

@@ -8,6 +8,7 @@
 #include "passes/indirect/path_tracing_pipeline.h"
 #include "passes/restir/restir_io.h"
 #include "shared/brdf.h"
+#include "shared/resampling.h"
 #include "shared/rng.h"
 
 namespace restir::passes {
@@ -30,6 +31,9 @@ const uint32_t kShade[] =
     ;
 const uint32_t kFinalize[] =
 #include "gi_finalize_comp.inc"
+    ;
+const uint32_t kBoilingFilter[] =
+#include "gi_boiling_filter_comp.inc"
     ;
 const uint32_t kShadowMiss[] =
 #include "shadow_rmiss.inc"
@@ -102,6 +106,9 @@ void RestirGiPass::allocate(VkCommandBuffer cmd) {
   m_shade = visibilityPipeline(vk::spirv(kShade), "gi shade");
   m_finalize = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kFinalize), m_resources.setLayouts(m_set.layout()),
                                                      uint32_t(sizeof(shared::RestirGiConstants)), "gi finalize");
+  m_boilingFilter = std::make_unique<vk::ComputePipeline>(ctx, vk::spirv(kBoilingFilter),
+                                                          m_resources.setLayouts(m_set.layout()),
+                                                          uint32_t(sizeof(shared::RestirGiConstants)), "gi boiling filter");
 }
 
 shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings& settings, uint32_t frameIndex) const {
@@ -120,6 +127,7 @@ shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings
   c.maxJacobian = s.maxJacobian;
   c.minReuseRoughness = s.minReuseRoughness;
   c.disocclusionNeighbors = s.temporal() ? std::min(s.disocclusionNeighbors, shared::kGiMaxSpatialNeighbors) : 0u;
+  c.boilingFilterStrength = std::clamp(s.boilingFilterStrength, 0.0f, 1.0f);
   return c;
 }
 
@@ -164,6 +172,16 @@ void RestirGiPass::record(render::FrameContext& frame) {
     m_temporal->trace(cmd, sets, &c, sizeof(c), w, h);
     barrier();
     slice = c.outputSlice;
+    if (c.boilingFilterStrength > 0.0f) {
+      // In place on the temporal output, in the same scope (RTXDI filters inside temporal reuse).
+      vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_ACCESS_SHADER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+      c.inputSlice = c.outputSlice = slice;
+      const uint32_t groups = shared::kBoilingFilterGroupSize;
+      m_boilingFilter->dispatch(cmd, sets, &c, sizeof(c), (w + groups - 1) / groups, (h + groups - 1) / groups);
+      vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    }
   }
   if (settings.restirGi.spatial()) {
     const auto scope = frame.timer.scope(cmd, "gi-spatial");

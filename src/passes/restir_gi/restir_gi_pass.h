@@ -35,8 +35,8 @@ class RestirGiPass : public render::Pass {
   void resetHistory() override { m_historyValid = false; }
 
   bool allocated() const { return m_initial != nullptr; }
-  // x final M, y final W, z reconnection length |x_s - x_r| (world units), w 1 if valid; valid
-  // once allocated().
+  // x final M, y final W, z reconnection length |x_s - x_r| (world units), w luminance of the
+  // final sample's L_o(x_s); valid once allocated().
   const vk::Image& debugImage() const { return m_debug; }
   // The push constants of the reuse and shading stages for these settings.
   shared::RestirGiConstants constants(const render::RendererSettings& settings, uint32_t frameIndex) const;
@@ -50,7 +50,8 @@ class RestirGiPass : public render::Pass {
   vk::Image m_debug;
   vk::DescriptorSet m_set;
   std::unique_ptr<vk::RayTracingPipeline> m_initial, m_temporal, m_spatial, m_shade;
-  std::unique_ptr<vk::ComputePipeline> m_finalize;  // gi_finalize.comp, the second half of gi-initial
+  std::unique_ptr<vk::ComputePipeline> m_finalize;       // gi_finalize.comp, the second half of gi-initial
+  std::unique_ptr<vk::ComputePipeline> m_boilingFilter;  // gi_boiling_filter.comp, in gi-temporal's scope
   bool m_historyValid = false;
   uint32_t m_parity = 0;
 };

@@ -25,6 +25,9 @@ struct RestirGiSettings {
   float grazingDegrees = 85.0f;          // reconnections whose angle to n_s exceeds this are rejected
   float maxJacobian = 10.0f;             // shifts with |J| outside [1 / this, this] are rejected
   float minReuseRoughness = 0.25f;       // smoother receivers (specular lobe on) keep their own path sample
+  // Boiling filter on the temporal output (RTXDI's, on GI reservoirs): (0, 1]; a reservoir whose
+  // pHat W exceeds 10 / strength - 9 times its 16 x 16 group's mean is emptied; 0 = off.
+  float boilingFilterStrength = 0.0f;
 
   bool operator==(const RestirGiSettings&) const = default;
 
@@ -72,6 +75,10 @@ struct RestirGiSettings {
       Range<float>{1.0f, 1e30f});
     v(minReuseRoughness, {"gi-min-roughness", "ReSTIR GI: receivers smoother than this perceptual roughness keep "
                                               "their own path sample (no reuse; ignored with --lambert)"},
+      Range<float>{0.0f, 1.0f});
+    v(boilingFilterStrength, {"gi-boiling-filter", "ReSTIR GI: boiling filter strength on the temporal output, 0 (off) "
+                                                   "to 1: reservoirs above 10 / strength - 9 times their 16 x 16 "
+                                                   "group's mean weight are emptied"},
       Range<float>{0.0f, 1.0f});
   }
 };
