@@ -13,7 +13,7 @@ const uint kBoilingGroupThreads = kBoilingFilterGroupSize * kBoilingFilterGroupS
 shared float sBoilingWeight[kBoilingGroupThreads];
 shared uint sBoilingCount[kBoilingGroupThreads];
 
-bool boilingFilterRejects(float weight, float strength) {
+float boilingGroupMean(float weight) {
   uint t = gl_LocalInvocationIndex;
   sBoilingWeight[t] = weight;
   sBoilingCount[t] = weight > 0.0 ? 1u : 0u;
@@ -25,8 +25,11 @@ bool boilingFilterRejects(float weight, float strength) {
     }
     barrier();
   }
-  float meanWeight = sBoilingCount[0] > 0u ? sBoilingWeight[0] / float(sBoilingCount[0]) : 0.0;
-  return weight > meanWeight * boilingFilterMultiplier(strength);
+  return sBoilingCount[0] > 0u ? sBoilingWeight[0] / float(sBoilingCount[0]) : 0.0;
+}
+
+bool boilingFilterRejects(float weight, float strength) {
+  return weight > boilingGroupMean(weight) * boilingFilterMultiplier(strength);
 }
 
 #endif

@@ -164,6 +164,9 @@ class RestirGiReservoirs : public GpuTest {
     rs.height = height;
     rs.direct.mode = passes::DirectMode::Power;
     rs.indirect.mode = passes::IndirectMode::RestirGi;
+    // These tests count M through reuse; the boiling filter (on by default in biased mode)
+    // would empty some reservoirs. Its own test turns it on.
+    rs.restirGi.boilingFilterStrength = 0.0f;
     return rs;
   }
   // Frames 0 .. frames - 1 of a still camera.

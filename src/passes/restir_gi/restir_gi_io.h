@@ -56,7 +56,7 @@ struct RestirGiConstants {
   float minReuseRoughness;   // receivers smoother than this (perceptual roughness, with the specular lobe on) keep
                              // their own sample: the path tracer's estimate
   uint disocclusionNeighbors;  // spatial: k where temporal reuse found no history (M <= 1); 0: spatialNeighbors
-  float boilingFilterStrength;  // boiling filter on the temporal output: (0, 1], 0 = off (resampling.h)
+  float boilingFilterStrength;  // boiling filter on the temporal output: (0, 1], 0 = off (always in unbiased mode)
 };
 
 RT_END_NAMESPACE

@@ -127,7 +127,8 @@ shared::RestirGiConstants RestirGiPass::constants(const render::RendererSettings
   c.maxJacobian = s.maxJacobian;
   c.minReuseRoughness = s.minReuseRoughness;
   c.disocclusionNeighbors = s.temporal() ? std::min(s.disocclusionNeighbors, shared::kGiMaxSpatialNeighbors) : 0u;
-  c.boilingFilterStrength = std::clamp(s.boilingFilterStrength, 0.0f, 1.0f);
+  // The filter drops light: the unbiased mode runs none, so it stays unbiased.
+  c.boilingFilterStrength = s.bias == BiasMode::Unbiased ? 0.0f : std::clamp(s.boilingFilterStrength, 0.0f, 1.0f);
   return c;
 }
 

@@ -25,9 +25,12 @@ struct RestirGiSettings {
   float grazingDegrees = 85.0f;          // reconnections whose angle to n_s exceeds this are rejected
   float maxJacobian = 10.0f;             // shifts with |J| outside [1 / this, this] are rejected
   float minReuseRoughness = 0.25f;       // smoother receivers (specular lobe on) keep their own path sample
-  // Boiling filter on the temporal output (RTXDI's, on GI reservoirs): (0, 1]; a reservoir whose
-  // pHat W exceeds 10 / strength - 9 times its 16 x 16 group's mean is emptied; 0 = off.
-  float boilingFilterStrength = 0.0f;
+  // Boiling filter on the temporal output (RTXDI's, on GI reservoirs), biased mode only: (0, 1];
+  // a reservoir whose pHat W exceeds 10 / strength - 9 times its 16 x 16 group's mean is emptied;
+  // 0 = off. 0.1 (multiplier 91): CornellBox's one-frame error at 1080p falls 1.9 x for 0.3 % of
+  // the indirect light; RTXDI's 0.2 gives 3.5 x for 1.2 %, and 3 % at 48 x 36 (docs/quality.md,
+  // "The GI boiling filter").
+  float boilingFilterStrength = 0.1f;
 
   bool operator==(const RestirGiSettings&) const = default;
 
@@ -76,9 +79,9 @@ struct RestirGiSettings {
     v(minReuseRoughness, {"gi-min-roughness", "ReSTIR GI: receivers smoother than this perceptual roughness keep "
                                               "their own path sample (no reuse; ignored with --lambert)"},
       Range<float>{0.0f, 1.0f});
-    v(boilingFilterStrength, {"gi-boiling-filter", "ReSTIR GI: boiling filter strength on the temporal output, 0 (off) "
-                                                   "to 1: reservoirs above 10 / strength - 9 times their 16 x 16 "
-                                                   "group's mean weight are emptied"},
+    v(boilingFilterStrength, {"gi-boiling-filter", "ReSTIR GI, biased mode: boiling filter strength on the temporal "
+                                                   "output, 0 (off) to 1: reservoirs above 10 / strength - 9 times their "
+                                                   "16 x 16 group's mean weight are emptied (the unbiased mode runs none)"},
       Range<float>{0.0f, 1.0f});
   }
 };
