@@ -100,9 +100,9 @@ for stage in "$@"; do
       OUT="$OUT/ab" FRAMES=100 timeout 300 bench/device_ab.sh .gpu/restir-before "$BIN" "${AB_CONFIGS:-all}" > "$OUT/ab/table.txt" 2>&1
       cat "$OUT/ab/table.txt" >> "$SUMMARY" ;;
     limits)
-      bench_runs limits 120 100 "default|--trace-limits --scene builtin:default" \
-        "ml1m|--trace-limits --scene builtin:many-lights --lights 1000000" \
-        "ml3m|--trace-limits --scene builtin:many-lights --lights 3400000" ;;
+      bench_runs limits 120 100 "default|--trace-limits --indirect path --scene builtin:default" \
+        "ml1m|--trace-limits --indirect path --scene builtin:many-lights --lights 1000000" \
+        "ml3m|--trace-limits --indirect path --scene builtin:many-lights --lights 3400000" ;;
     frame)
       bench_runs frame 120 200 "default_path|--scene builtin:default --indirect path" \
         "default_gi|--scene builtin:default --indirect restir-gi" \
@@ -110,7 +110,7 @@ for stage in "$@"; do
         "default_gi_svgf|--scene builtin:default --indirect restir-gi --denoise svgf" \
         "default_gi_biased_svgf|--scene builtin:default --indirect restir-gi --gi-bias biased --denoise svgf" \
         "ml1m_gi|--scene builtin:many-lights --lights 1000000 --indirect restir-gi" \
-        "small_default|--scene builtin:small-lights" ;;
+        "small_default|--scene builtin:small-lights --indirect path" ;;
     quality:*)
       list=${stage#quality:}
       timeout 560 bench/quality_bench.sh --bin "$BIN" --size 1920x1080 --scenes "$list" --out "$OUT/quality_${list//,/_}" \

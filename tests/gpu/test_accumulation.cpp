@@ -26,6 +26,9 @@ render::RendererSettings accumulationSettings(uint32_t w, uint32_t h, bool accum
   s.jitter = true;
   s.accumulate = accumulate;
   s.historyWeight = historyWeight;
+  // The path tracer: these tests derive their bounds from independent frames (an exponential
+  // average of them); ReSTIR GI's frames are correlated by its own temporal reuse.
+  s.indirect.mode = passes::IndirectMode::Path;
   return s;
 }
 

@@ -464,6 +464,7 @@ TEST_P(RealtimeConvergence, RestirPlusIndirectConvergesToReference) {
     // variance comes from the spread of the batches).
     rs.direct.reuse = passes::ReuseMode::Spatiotemporal;
     rs.direct.bias = passes::BiasMode::Unbiased;
+    rs.indirect.mode = passes::IndirectMode::Path;  // unbiased (ReSTIR GI's biased default is not)
     rs.indirect.bounces = bounces;
     rs.direct.lambertOnly = lambert;
     render::Renderer r(gpuContext(), s, rs);

@@ -22,7 +22,7 @@ inline constexpr settings::Choice<IndirectMode> kIndirectModeChoices[] = {{"off"
                                                                           {"restir-gi", IndirectMode::RestirGi}};
 
 struct IndirectSettings {
-  IndirectMode mode = IndirectMode::Path;
+  IndirectMode mode = IndirectMode::RestirGi;  // docs/quality.md, "The GI boiling filter": 8-286 x the path tracer at equal time
   uint32_t bounces = 3;     // longest path in reflections, direct lighting included (1 = no indirect)
   uint32_t candidates = 4;  // RIS candidates of each next-event estimate
   uint32_t rrStart = 2;     // Russian roulette when continuing from the vertex of this reflection on
