@@ -479,7 +479,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // (biased or unbiased, default the renderer's), RESTIR_GI_QUALITY_DISOCCLUSION (--gi-disocclusion-neighbors,
 // default the renderer's), RESTIR_GI_QUALITY_RADIUS (--gi-spatial-radius, default the renderer's),
 // RESTIR_GI_QUALITY_REUSE (--gi-reuse), RESTIR_GI_QUALITY_CAP (--gi-temporal-cap) and
-// RESTIR_GI_QUALITY_BOILING (--gi-boiling-filter).
+// RESTIR_GI_QUALITY_BOILING (--gi-boiling-filter); RESTIR_GI_QUALITY_SVGF_SIGMA sets SVGF's
+// --svgf-sigma-luminance for the ReSTIR GI runs alone.
 
 uint32_t envUint(const char* name, uint32_t fallback) {
   const char* v = std::getenv(name);
@@ -653,6 +654,12 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
         rs.denoise.mode = passes::DenoiseMode::Svgf;
         for (int m = 0; m < 2; ++m) {
           rs.indirect.mode = m == 0 ? passes::IndirectMode::Path : passes::IndirectMode::RestirGi;
+          // RESTIR_GI_QUALITY_SVGF_SIGMA: SVGF's sigma_l with ReSTIR GI's input only (its
+          // variance estimate sees less than GI's correlated frames carry).
+          rs.denoise.svgf.sigmaLuminance = render::RendererSettings{}.denoise.svgf.sigmaLuminance;
+          if (const char* sigma = std::getenv("RESTIR_GI_QUALITY_SVGF_SIGMA"); sigma && m == 1) {
+            rs.denoise.svgf.sigmaLuminance = std::stof(sigma);
+          }
           render::Renderer r(gpuContext(), s, rs);
           renderFrames(r);
           const ImageF ind = r.readback(Aov::Indirect);
