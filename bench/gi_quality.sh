@@ -8,12 +8,12 @@
 # tracing's relMSE falls as 1 / time). Each error is the mean over --seeds runs with different
 # random streams: one 1080p frame's relMSE is often one firefly's. docs/quality.md has the numbers.
 #
-#   usage: bench/gi_quality.sh [--size WxH] [--ref-frames R] [--warmup W] [--scenes cornell,default]
+#   usage: bench/gi_quality.sh [--size WxH] [--ref-frames R] [--warmup W] [--scenes cornell,default,ml1m]
 #                              [--gi-bias biased|unbiased] [--gi-disocclusion-neighbors K]
 #                              [--gi-spatial-radius PX] [--gi-boiling-filter S] [--seeds N] [--bin build/restir]
 #                              [--tests build/tests/restir_gpu_tests] [--out DIR]
 #   defaults: 1920x1080, 128 reference frames, frame 31 measured (32 frames of history), 4 seeds,
-#   both scenes.
+#   cornell and default (ml1m: builtin:many-lights with 1M lights, when named).
 #   On lavapipe: --size 256x144 and --seeds 1 (a few minutes a scene). env SHARED: the folder holding scenes/.
 set -euo pipefail
 SIZE=1920x1080
@@ -54,11 +54,12 @@ W=${BASH_REMATCH[1]} H=${BASH_REMATCH[2]}
 [ -x "$TESTS" ] || die "no GPU test binary at $TESTS"
 mkdir -p "$OUT"
 
-scene_arg() {
+scene_args() {  # sets SCENE_ARGS, the bench's scene options
   case $1 in
-    cornell) echo "$SHARED/scenes/CornellBox/glTF/cornellBox.gltf" ;;
-    default) echo "builtin:default" ;;
-    *) die "unknown scene $1 (cornell, default)" ;;
+    cornell) SCENE_ARGS=(--scene "$SHARED/scenes/CornellBox/glTF/cornellBox.gltf") ;;
+    default) SCENE_ARGS=(--scene builtin:default) ;;
+    ml1m) SCENE_ARGS=(--scene builtin:many-lights --lights 1000000) ;;
+    *) die "unknown scene $1 (cornell, default, ml1m)" ;;
   esac
 }
 
@@ -71,7 +72,8 @@ for s in "${LIST[@]}"; do
     [ "$mode" = restir-gi ] && [ -n "$GI_DISOCCLUSION" ] && bias+=(--gi-disocclusion-neighbors "$GI_DISOCCLUSION")
     [ "$mode" = restir-gi ] && [ -n "$GI_RADIUS" ] && bias+=(--gi-spatial-radius "$GI_RADIUS")
     [ "$mode" = restir-gi ] && [ -n "$GI_BOILING" ] && bias+=(--gi-boiling-filter "$GI_BOILING")
-    "$BIN" bench --scene "$(scene_arg "$s")" --width "$W" --height "$H" --indirect "$mode" "${bias[@]}" --frames 100 --warmup 20 \
+    scene_args "$s"
+    "$BIN" bench "${SCENE_ARGS[@]}" --width "$W" --height "$H" --indirect "$mode" "${bias[@]}" --frames 100 --warmup 20 \
       --json "$OUT/bench_${s}_${mode}.json" > "$OUT/bench_${s}_${mode}.log" 2>&1 || die "bench $s $mode failed (see $OUT)"
   done
 done

@@ -475,7 +475,8 @@ TEST(RestirGiCli, IndirectChoicesAndAovs) {
 // unbiased), next to the raw lighting's. The reference's own relMSE is estimated from its first
 // half (relMSE(half, full) = its error). Environment: RESTIR_GI_QUALITY_SIZE (WxH, default
 // 256x144), RESTIR_GI_QUALITY_REF (frames, default 128), RESTIR_GI_QUALITY_WARMUP (default 32),
-// RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default), RESTIR_GI_QUALITY_BIAS
+// RESTIR_GI_QUALITY_SCENES (comma-separated subset of cornell,default,ml1m; default cornell,default;
+// ml1m: builtin:many-lights with 1M lights), RESTIR_GI_QUALITY_BIAS
 // (biased or unbiased, default the renderer's), RESTIR_GI_QUALITY_DISOCCLUSION (--gi-disocclusion-neighbors,
 // default the renderer's), RESTIR_GI_QUALITY_RADIUS (--gi-spatial-radius, default the renderer's),
 // RESTIR_GI_QUALITY_REUSE (--gi-reuse), RESTIR_GI_QUALITY_CAP (--gi-temporal-cap) and
@@ -576,7 +577,7 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
   const char* dump = std::getenv("RESTIR_GI_QUALITY_DUMP");
   // RESTIR_GI_QUALITY_SEEDS: measured runs per camera (--seed 0 .. N-1), errors averaged.
   const uint32_t seeds = std::max(1u, envUint("RESTIR_GI_QUALITY_SEEDS", 1));
-  for (const std::string name : {"cornell", "default"}) {
+  for (const std::string name : {"cornell", "default", "ml1m"}) {
     if (scenes.find(name) == std::string::npos) continue;
     scene::Scene s;
     if (name == "cornell") {
@@ -586,6 +587,10 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
         continue;
       }
       s = scene::loadScene((*dir / "CornellBox/glTF/cornellBox.gltf").string());
+    } else if (name == "ml1m") {
+      scene::LoadOptions options;
+      options.builtinLights = 1000000;
+      s = scene::loadScene("builtin:many-lights", options);
     } else {
       s = scene::loadScene("builtin:default");
     }
