@@ -355,6 +355,22 @@ const std::vector<vec3> kReceivers = {vec3(0.1f, 0.0f, 0.0f), vec3(0.5f, 0.1f, 0
 // Pairwise MIS of the canonical receiver against three neighbours, with shifts rejected by the
 // rules (46 degrees, |J| in [1/3, 3]): every channel within 5 standard errors of the quadrature,
 // the standard error below 1 % (so a 5 % error could not hide), and some shifts rejected.
+// The boiling filter's weight of a GI reservoir is pHat(Y) W, which for a finalised stream is
+// its weight sum (normaliser 1); 0 without a sample or with W = 0.
+TEST(SharedGi, BoilingWeightIsTargetTimesContributionWeight) {
+  GiReservoir r = giReservoirEmpty();
+  EXPECT_EQ(giReservoirBoilingWeight(r), 0.0f);
+  GiReservoir src = giReservoirEmpty();
+  src.position = vec3(0.0f, 1.0f, 0.0f);
+  src.radiance = vec3(2.0f);
+  giReservoirStream(r, src, 4.0f, 6.0f, 0.0f);
+  giReservoirStream(r, src, 4.0f, 3.0f, 0.99f);
+  giReservoirFinalize(r, 1.0f);
+  EXPECT_FLOAT_EQ(giReservoirBoilingWeight(r), 9.0f);
+  r.W = 0.0f;
+  EXPECT_EQ(giReservoirBoilingWeight(r), 0.0f);
+}
+
 TEST(SharedGi, PairwiseReuseOfGiReservoirsIsUnbiased) {
   const glm::dvec3 exact = exactReflected(kReceivers[0]);
   const Estimate e = runToy(kReceivers, ShiftRules{}, 400000, 21);
