@@ -1028,5 +1028,44 @@ TEST_F(DirectAov, TemporalReuseFollowsAnInstanceMovingAlongTheView) {
   }
 }
 
+// Temporal search (--temporal-search k): where the reprojected pixel fails the similarity tests,
+// up to k other previous-frame pixels within 2 px are tried. builtin:many-lights (100k emitter
+// triangles hovering over the floor) under the orbit: parallax through the emitters makes many
+// reprojected pixels show another surface, so with the search more pixels find a history (mean
+// M of frame 7 at least 10 % higher; measured 1.4 x). With a still camera every reprojected
+// pixel passes at once, the search draws no random numbers, and the image is the same to the bit.
+class DirectTemporalSearch : public GpuTest {};
+
+TEST_F(DirectTemporalSearch, FindsMoreHistoryUnderMotionAndChangesNothingWhenStill) {
+  const scene::Scene s = scene::loadScene("builtin:many-lights");
+  const scene::Camera base = s.cameras.at(0);
+  const scene::CameraPath path = scene::CameraPath::orbit(base, s.bounds());
+  const uint32_t W = 64, H = 36, frames = 8;
+  auto run = [&](uint32_t search, bool moving, ImageF& color) {
+    render::RendererSettings rs = settingsFor(W, H, kRestirTemporalUnbiased, false);
+    rs.direct.bias = BiasMode::Biased;
+    rs.indirect.mode = passes::IndirectMode::Off;
+    rs.direct.temporalSearch = search;
+    render::Renderer r(ctx(), s, rs);
+    for (uint32_t f = 0; f < frames; ++f) {
+      render::FrameInput in;
+      in.camera = moving ? path.at(base, float(f)) : base;
+      in.prevCamera = moving && f > 0 ? path.at(base, float(f) - 1.0f) : in.camera;
+      in.frameIndex = f;
+      r.render(in);
+    }
+    color = r.readback(Aov::Color);
+    EXPECT_TRUE(allFinite(color));
+    return imageMean(r.readback(Aov::ReservoirM));
+  };
+  ImageF still0, still8, moving0, moving8;
+  run(0, false, still0);
+  run(8, false, still8);
+  EXPECT_EQ(compareImages(still8, still0).rmse, 0.0) << "a still camera: the search never runs";
+  const double m0 = run(0, true, moving0), m8 = run(8, true, moving8);
+  std::printf("temporal search: mean M of the moving frame %.2f without, %.2f with 8 tries\n", m0, m8);
+  EXPECT_GT(m8, 1.1 * m0);
+}
+
 }  // namespace
 }  // namespace restir::test

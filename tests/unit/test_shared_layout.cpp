@@ -190,7 +190,7 @@ TEST(SharedLayout, PrimaryPayloadIs32Bytes) {
   EXPECT_LE(sizeof(T), size_t(kMaxPushConstantBytes)) << #T
 
 TEST(SharedLayout, PushConstantBlocksFitAndArePacked) {
-  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, finalVisibilityAge, 29);
+  RESTIR_EXPECT_PUSH_CONSTANTS(DirectLightingConstants, temporalSearch, 30);
   RESTIR_EXPECT_PUSH_CONSTANTS(PathTracingConstants, giOutputSlice, 15);
   RESTIR_EXPECT_PUSH_CONSTANTS(CompositeConstants, pad1, 8);
   RESTIR_EXPECT_PUSH_CONSTANTS(BilateralConstants, pad2, 8);

@@ -137,6 +137,7 @@ shared::DirectLightingConstants DirectLightingPass::constants(uint32_t frameInde
                              ? std::min(s.finalVisibilityMaxAge, shared::kVisibilityMaxAge)
                              : shared::kFinalVisibilityOff;
   c.temporalCap = s.temporalCap;
+  c.temporalSearch = std::min(s.temporalSearch, shared::kMaxTemporalSearch);
   c.depthThreshold = s.depthThreshold;
   c.normalThresholdCos = std::cos(glm::radians(s.normalThresholdDegrees));
   c.spatialNeighbors = std::min(s.spatialNeighbors, shared::kMaxSpatialNeighbors);

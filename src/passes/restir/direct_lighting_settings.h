@@ -59,6 +59,9 @@ struct DirectLightingSettings {
   bool finalVisibilityReuse = false;
   uint32_t finalVisibilityMaxAge = 3;       // frames, at most shared::kVisibilityMaxAge
   float temporalCap = 20.0f;                // history M <= temporalCap x current M
+  // Previous-frame pixels tried around the reprojected one when it fails the similarity tests
+  // (RTXDI's temporal search); 0 = none (docs/quality.md, "The moving-camera error at 1M lights").
+  uint32_t temporalSearch = 0;
   float depthThreshold = 0.1f;              // relative depth difference for reuse (0.1 = 10 %)
   float normalThresholdDegrees = 25.0f;     // normal difference for reuse
   uint32_t spatialNeighbors = 5;            // k, at most kMaxSpatialNeighbors
@@ -116,6 +119,9 @@ struct DirectLightingSettings {
     v(finalVisibilityMaxAge, {"final-visibility-age", "Final-visibility reuse: oldest visibility reused", "frames"},
       Range<uint32_t>{0, 3});
     v(temporalCap, {"temporal-cap", "History M is capped at this times the current M", "x M"}, Range<float>{0.0f, 1e6f});
+    v(temporalSearch, {"temporal-search", "Temporal reuse: other previous-frame pixels tried within 2 px when the "
+                                          "reprojected one fails the similarity tests (0 = none)"},
+      Range<uint32_t>{0, shared::kMaxTemporalSearch});
     v(depthThreshold, {"depth-threshold", "Reuse: maximum relative depth difference (0.1 = 10 %)"},
       Range<float>{0.0f, 1e6f});
     v(normalThresholdDegrees, {"normal-threshold", "Reuse: maximum normal difference", "degrees"},

@@ -57,6 +57,8 @@ RT_CONST uint kFinalVisibilityOff = 0xFFFFFFFFu;
 RT_CONST uint kNoReservoirSlice = 0xFFFFFFFFu;  // a slice index that names none (ReservoirSlicePlan::kNone)
 RT_CONST uint kComputeGroupSize = 8u;  // 8x8 threads per group in the compute stages
 RT_CONST uint kMaxSpatialNeighbors = 16u;  // upper bound of spatialNeighbors and disocclusionNeighbors
+RT_CONST uint kMaxTemporalSearch = 8u;      // upper bound of temporalSearch
+RT_CONST float kTemporalSearchRadius = 2.0f;  // pixels: the square around the reprojected pixel that search tries
 
 // Push constants of every stage (<= 128 bytes).
 struct DirectLightingConstants {
@@ -96,6 +98,8 @@ struct DirectLightingConstants {
                             // (shared/reservoir.h); kFinalVisibilityOff: shade always traces. Shade writes what
                             // it learns into historySlice (next frame's history, or kNoReservoirSlice) when
                             // that holds its sample.
+  uint temporalSearch;      // temporal: other previous-frame pixels tried (within kTemporalSearchRadius) when the
+                            // reprojected one fails the similarity tests (RTXDI's search); 0 = none
 };
 
 RT_END_NAMESPACE

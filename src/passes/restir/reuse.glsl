@@ -73,15 +73,26 @@ void temporalReuse(ivec2 pixel) {
   if (pc.historyValid != 0u) {
     // This frame's sample position plus its motion: where the surface point was last frame.
     vec2 prevPos = gbufferSamplePos(pixel) + gbufferMotionOf(pixel, g.depth, g.instance);
-    ivec2 pp = ivec2(floor(prevPos));
-    if (inScreen(pp)) {
-      ps = loadPrevSurface(pp);
-      float expectedDepth = gbufferExpectedPrevDepth(g);
-      if (expectedDepth > 0.0 && reusable(s, expectedDepth, ps)) {
-        prev = loadReservoir(pc.historySlice, pp);
-        prev.M = min(prev.M, pc.temporalCap * max(cur.M, 1.0));
-        havePrev = prev.M > 0.0;
+    ivec2 reprojected = ivec2(floor(prevPos));
+    float expectedDepth = gbufferExpectedPrevDepth(g);
+    // The reprojected pixel, then (temporalSearch > 0) other pixels within kTemporalSearchRadius
+    // of it until one passes (RTXDI's temporal search: where the reprojected pixel shows another
+    // surface, e.g. parallax through small occluders, a neighbour of it often shows this one).
+    // Random numbers are drawn only after the first try fails, so without a failure the streams
+    // are those of no search.
+    for (uint attempt = 0u; attempt <= pc.temporalSearch && !havePrev && expectedDepth > 0.0; ++attempt) {
+      ivec2 pp = reprojected;
+      if (attempt > 0u) {
+        vec2 u = vec2(rngNext(rng), rngNext(rng));
+        pp += ivec2(round((2.0 * u - 1.0) * kTemporalSearchRadius));
+        if (pp == reprojected) continue;
       }
+      if (!inScreen(pp)) continue;
+      ps = loadPrevSurface(pp);
+      if (!reusable(s, expectedDepth, ps)) continue;
+      prev = loadReservoir(pc.historySlice, pp);
+      prev.M = min(prev.M, pc.temporalCap * max(cur.M, 1.0));
+      havePrev = prev.M > 0.0;
     }
   }
   float cCur = cur.M, cPrev = havePrev ? prev.M : 0.0;
