@@ -22,6 +22,7 @@
 #                         restir-{temporal,spatial,spatiotemporal}-{biased,unbiased},
 #                         restir-spatiotemporal-biased-fv (with --final-visibility-reuse),
 #                         restir-spatiotemporal-biased-boil (with --boiling-filter 0.2),
+#                         restir-{spatiotemporal,temporal}-biased-ts8 (with --temporal-search 8),
 #                         restir-spatiotemporal-biased-feedback (with --spatial-feedback),
 #                         restir-spatiotemporal-biased-nc05 / -nc1 (--neighbor-confidence 0.5 / 1),
 #                         restir-spatiotemporal-biased-r4 / -r8 / -r16 / -r32 (--spatial-radius 4 /
@@ -146,6 +147,8 @@ ALL_ESTIMATORS=(
   "restir-spatiotemporal-unbiased|--direct restir --reuse spatiotemporal --bias unbiased"
   "restir-spatiotemporal-biased-fv|--direct restir --reuse spatiotemporal --bias biased --final-visibility-reuse"
   "restir-spatiotemporal-biased-boil|--direct restir --reuse spatiotemporal --bias biased --boiling-filter 0.2"
+  "restir-spatiotemporal-biased-ts8|--direct restir --reuse spatiotemporal --bias biased --temporal-search 8"
+  "restir-temporal-biased-ts8|--direct restir --reuse temporal --bias biased --temporal-search 8"
   "restir-spatiotemporal-biased-feedback|--direct restir --reuse spatiotemporal --bias biased --spatial-feedback"
   "restir-spatiotemporal-biased-nc05|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 0.5"
   "restir-spatiotemporal-biased-nc1|--direct restir --reuse spatiotemporal --bias biased --neighbor-confidence 1"
