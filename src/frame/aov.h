@@ -39,15 +39,29 @@ inline bool isRadianceAov(Aov aov) {
          aov == Aov::Denoised;
 }
 
+// The channel of DirectLightingPass::debugImage an AOV reads (x shadowed, y M, z W), or -1.
+inline int directDebugChannel(Aov aov) {
+  return aov == Aov::Shadowed ? 0 : aov == Aov::ReservoirM ? 1 : aov == Aov::ReservoirW ? 2 : -1;
+}
+
+// The channel of RestirGiPass::debugImage an AOV reads (x M, y W, z sample distance, w L_o's
+// luminance), or -1.
+inline int giDebugChannel(Aov aov) {
+  return aov == Aov::GiReservoirM       ? 0
+         : aov == Aov::GiReservoirW     ? 1
+         : aov == Aov::GiSampleDistance ? 2
+         : aov == Aov::GiSampleRadiance ? 3
+                                        : -1;
+}
+
 // The AOV-only images a renderer needs so that `aov` can be read back (render::AovImages): none
 // for the beauty image and the G-buffer channels.
 inline AovImages aovImagesFor(Aov aov) {
   AovImages a = AovImages::none();
   a.direct = aov == Aov::Direct;
   a.indirect = aov == Aov::Indirect;
-  a.directDebug = aov == Aov::Shadowed || aov == Aov::ReservoirM || aov == Aov::ReservoirW;
-  a.giDebug = aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance ||
-               aov == Aov::GiSampleRadiance;
+  a.directDebug = directDebugChannel(aov) >= 0;
+  a.giDebug = giDebugChannel(aov) >= 0;
   a.variance = aov == Aov::Variance;
   return a;
 }

@@ -446,13 +446,11 @@ ImageF Renderer::readback(Aov aov) const {
     }
     return raw;
   }
-  if (aov == Aov::GiReservoirM || aov == Aov::GiReservoirW || aov == Aov::GiSampleDistance ||
-      aov == Aov::GiSampleRadiance) {
-    // The GI pass's debug image (x M, y W, z distance, w L_o luminance), black until the pass first ran.
+  if (const int channel = giDebugChannel(aov); channel >= 0) {
+    // One channel of the GI pass's debug image (aov.h), black until the pass first ran.
     ImageF raw = m_restirGi.allocated() ? readbackImage(m_restirGi.debugImage()) : ImageF(m_settings.width, m_settings.height);
-    const size_t channel = aov == Aov::GiReservoirM ? 0 : aov == Aov::GiReservoirW ? 1 : aov == Aov::GiSampleDistance ? 2 : 3;
     for (size_t p = 0; p < size_t(raw.width) * raw.height; ++p) {
-      const float v = raw.rgba[p * 4 + channel];
+      const float v = raw.rgba[p * 4 + size_t(channel)];
       raw.rgba[p * 4 + 0] = raw.rgba[p * 4 + 1] = raw.rgba[p * 4 + 2] = v;
       raw.rgba[p * 4 + 3] = 1.0f;
     }
@@ -462,7 +460,7 @@ ImageF Renderer::readback(Aov aov) const {
     ImageF raw = readbackImage(aov == Aov::Direct     ? m_images.direct()
                                : aov == Aov::Indirect ? m_images.indirect()
                                                       : m_direct.debugImage());
-    const int channel = aov == Aov::Shadowed ? 0 : aov == Aov::ReservoirM ? 1 : aov == Aov::ReservoirW ? 2 : -1;
+    const int channel = directDebugChannel(aov);  // -1: direct and indirect, all channels
     for (size_t p = 0; p < size_t(raw.width) * raw.height; ++p) {
       if (channel >= 0) {
         const float v = raw.rgba[p * 4 + size_t(channel)];

@@ -571,7 +571,8 @@ TEST(RestirGiQuality, DISABLED_IndirectRelMseAgainstPathTracer) {
   // RESTIR_GI_QUALITY_CAMERA: still, moving or both (default). RESTIR_GI_QUALITY_DUMP: a folder
   // to write the measured ReSTIR GI frame's indirect, gi-reservoir-m and gi-reservoir-w AOVs and
   // the reference to (EXR), for comparing one frame across devices; each dump also prints the
-  // confidence's histogram ("gi-dump" line), which does not depend on the random streams.
+  // confidence's histogram ("gi-dump" line), which the random streams move only through the
+  // spatial neighbours drawn and the reservoirs the boiling filter empties.
   const std::string camera = std::getenv("RESTIR_GI_QUALITY_CAMERA") ? std::getenv("RESTIR_GI_QUALITY_CAMERA") : "both";
   ASSERT_TRUE(camera == "both" || camera == "still" || camera == "moving") << "RESTIR_GI_QUALITY_CAMERA=" << camera;
   const char* dump = std::getenv("RESTIR_GI_QUALITY_DUMP");
